@@ -1,0 +1,79 @@
+#include "common/lcm_convert.hpp"
+
+#include <cmath>
+
+#include "common/time_utils.hpp"
+
+namespace botlab {
+
+bool scan_from_msg(const lidar_t& msg, const ScanImportParams& p, LaserScan* out, std::string* error) {
+  const int n = msg.num_ranges;
+  if (n <= 0) {
+    if (error) *error = "lidar_t.num_ranges is " + std::to_string(n) + " (no beams)";
+    return false;
+  }
+  if (msg.ranges.size() != static_cast<size_t>(n) || msg.thetas.size() != static_cast<size_t>(n) ||
+      msg.times.size() != static_cast<size_t>(n)) {
+    if (error) *error = "lidar_t arrays do not match num_ranges";
+    return false;
+  }
+  out->utime = msg.utime;
+  out->ranges.resize(n);
+  out->thetas.resize(n);
+  out->times.resize(n);
+  for (int i = 0; i < n; ++i) {
+    const float r = msg.ranges[i];
+    const bool valid = std::isfinite(r) && r >= p.min_range_m && r <= p.max_range_m;
+    out->ranges[i] = valid ? r : 0.0f;
+    const float th = msg.thetas[i];
+    out->thetas[i] = std::isfinite(th) ? th : 0.0f;
+    if (!std::isfinite(th)) out->ranges[i] = 0.0f;
+  }
+  bool monotonic = true;
+  for (int i = 1; i < n; ++i) monotonic = monotonic && msg.times[i] >= msg.times[i - 1];
+  const int64_t span = msg.times[n - 1] - msg.times[0];
+  const bool respread = !monotonic || span < seconds_to_utime(p.min_time_span_s) ||
+                        span > seconds_to_utime(4.0 * p.scan_period_s);
+  if (!respread) {
+    for (int i = 0; i < n; ++i) out->times[i] = msg.times[i];
+  } else {
+    const double period_us = p.scan_period_s * 1e6;
+    const double start = static_cast<double>(msg.utime) + p.start_offset_s * period_us;
+    for (int i = 0; i < n; ++i) {
+      const double frac = n > 1 ? static_cast<double>(i) / (n - 1) : 0.0;
+      out->times[i] = static_cast<int64_t>(std::llround(start + frac * period_us));
+    }
+  }
+  return true;
+}
+
+lidar_t scan_to_msg(const LaserScan& s) {
+  lidar_t m;
+  m.utime = s.utime;
+  m.num_ranges = static_cast<int32_t>(s.size());
+  m.ranges = s.ranges;
+  m.thetas = s.thetas;
+  m.times = s.times;
+  m.intensities.assign(s.size(), 0.0f);
+  return m;
+}
+
+pose_xyt_t pose_to_msg(const TimedPose& p) {
+  pose_xyt_t m;
+  m.utime = p.utime;
+  m.x = static_cast<float>(p.pose.x);
+  m.y = static_cast<float>(p.pose.y);
+  m.theta = static_cast<float>(p.pose.theta);
+  return m;
+}
+
+odometry_t odometry_to_msg(const TimedPose& p) {
+  odometry_t m;
+  m.utime = p.utime;
+  m.x = static_cast<float>(p.pose.x);
+  m.y = static_cast<float>(p.pose.y);
+  m.theta = static_cast<float>(p.pose.theta);
+  return m;
+}
+
+}  // namespace botlab

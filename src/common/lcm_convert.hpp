@@ -1,0 +1,36 @@
+#pragma once
+// Conversions between LCM messages and the plain values the algorithms take. Input checks live here.
+#include <string>
+
+#include <lcmtypes/lidar_t.hpp>
+#include <lcmtypes/odometry_t.hpp>
+#include <lcmtypes/pose_xyt_t.hpp>
+
+#include "common/laser_scan.hpp"
+#include "common/pose.hpp"
+
+namespace botlab {
+
+struct ScanImportParams {
+  double min_range_m = 0.15;        // shorter ranges are inside the robot: no return
+  double max_range_m = 12.0;        // longer ranges: no return
+  double scan_period_s = 0.2;       // one revolution; used when the message's times do not span the scan
+  double min_time_span_s = 0.02;    // times spanning less than this are respread over scan_period_s
+  // Where the revolution starts relative to utime when times are respread: the beams get times
+  // utime + start_offset_s * period ... utime + (start_offset_s + 1) * period (botlab: utime = start).
+  double start_offset_s = 0.0;
+};
+
+// Checks and normalises a lidar_t. Returns false and sets *error when the message is unusable
+// (num_ranges <= 0 or not matching the arrays). Bad beams become no-returns; times that do not span a
+// revolution (real drivers stamp a whole scan at once) or run backwards are spread over the period.
+bool scan_from_msg(const lidar_t& msg, const ScanImportParams& params, LaserScan* out, std::string* error);
+
+lidar_t scan_to_msg(const LaserScan& scan);
+
+inline TimedPose timed_pose_from_msg(const pose_xyt_t& m) { return {m.utime, {m.x, m.y, wrap_angle(m.theta)}}; }
+inline TimedPose timed_pose_from_msg(const odometry_t& m) { return {m.utime, {m.x, m.y, wrap_angle(m.theta)}}; }
+pose_xyt_t pose_to_msg(const TimedPose& p);
+odometry_t odometry_to_msg(const TimedPose& p);
+
+}  // namespace botlab

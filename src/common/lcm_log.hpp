@@ -1,0 +1,102 @@
+#pragma once
+// Reading and writing LCM log files (lcm-logger's format) through LCM's own log file API.
+// The reader dispatches typed messages by channel; a message whose fingerprint does not match the
+// registered type is skipped with one warning per channel, never decoded as garbage.
+#include <cstdint>
+#include <cstdio>
+#include <functional>
+#include <map>
+#include <memory>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <lcm/lcm-cpp.hpp>
+
+namespace botlab {
+
+struct LogReadStats {
+  int64_t events = 0;            // events read
+  int64_t dispatched = 0;        // decoded and handed to a handler
+  int64_t wrong_type = 0;        // skipped: fingerprint of another type
+  int64_t undecodable = 0;       // skipped: right fingerprint, bad body
+  int64_t first_utime = 0;       // log timestamps of the first and last events
+  int64_t last_utime = 0;
+  bool truncated = false;        // the file ended in the middle of an event
+};
+
+class LogReader {
+ public:
+  // Throws std::runtime_error naming the file when it cannot be opened.
+  explicit LogReader(const std::string& path);
+
+  // Registers a handler for a channel: fn(msg, log_utime). One handler per channel (the last wins).
+  template <class Msg>
+  void on(const std::string& channel, std::function<void(const Msg&, int64_t)> fn) {
+    handlers_[channel] = [fn, channel, this](const void* data, int len, int64_t ts) {
+      Msg msg;
+      const int r = msg.decode(data, 0, len);
+      if (r < 0) {
+        if (len >= 8 && !has_fingerprint(data, Msg::getHash())) {
+          ++stats_.wrong_type;
+          warn_once(channel, "channel " + channel + " carries a type whose fingerprint is not " +
+                                 Msg::getTypeName() + "'s; its messages are skipped");
+        } else {
+          ++stats_.undecodable;
+          warn_once(channel + "#body", "channel " + channel + ": a message does not decode as " +
+                                           Msg::getTypeName() + "; skipped");
+        }
+        return;
+      }
+      ++stats_.dispatched;
+      fn(msg, ts);
+    };
+  }
+
+  // Reads one event and dispatches it. Returns false at the end of the file.
+  bool step();
+  // Reads to the end (or until keep_going() returns false).
+  const LogReadStats& run(const std::function<bool()>& keep_going = {});
+
+  const LogReadStats& stats() const { return stats_; }
+  // Where warnings go (default: stderr, prefixed with the file name).
+  void set_warning_sink(std::function<void(const std::string&)> sink) { warn_ = std::move(sink); }
+  // Fraction of the file read so far, in [0, 1] (for progress bars).
+  double progress() const;
+  const std::string& path() const { return path_; }
+
+ private:
+  static bool has_fingerprint(const void* data, int64_t hash);
+  void warn_once(const std::string& key, const std::string& text);
+
+  std::string path_;
+  std::unique_ptr<lcm::LogFile> log_;
+  int64_t file_size_ = 0;
+  int64_t last_good_pos_ = 0;  // file position after the last complete event
+  std::map<std::string, std::function<void(const void*, int, int64_t)>> handlers_;
+  std::set<std::string> warned_;
+  std::function<void(const std::string&)> warn_;
+  LogReadStats stats_;
+};
+
+class LogWriter {
+ public:
+  // Throws std::runtime_error naming the file when it cannot be created.
+  explicit LogWriter(const std::string& path);
+  template <class Msg>
+  void write(const std::string& channel, int64_t log_utime, const Msg& msg) {
+    std::vector<uint8_t> buf(msg.getEncodedSize());
+    msg.encode(buf.data(), 0, static_cast<int>(buf.size()));
+    write_raw(channel, log_utime, buf.data(), static_cast<int>(buf.size()));
+  }
+  void write_raw(const std::string& channel, int64_t log_utime, const void* data, int len);
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+  std::unique_ptr<lcm::LogFile> log_;
+  int64_t next_event_ = 0;
+};
+
+}  // namespace botlab

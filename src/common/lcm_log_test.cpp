@@ -1,0 +1,90 @@
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <fstream>
+
+#include <lcmtypes/odometry_t.hpp>
+#include <lcmtypes/pose_xyt_t.hpp>
+#include <lcmtypes/timestamp_t.hpp>
+
+#include "common/lcm_log.hpp"
+
+using namespace botlab;
+
+namespace {
+std::string temp_path(const std::string& name) { return ::testing::TempDir() + "/" + name; }
+}  // namespace
+
+TEST(LcmLog, WriteThenReadTyped) {
+  const std::string path = temp_path("rw.log");
+  {
+    LogWriter w(path);
+    for (int i = 0; i < 10; ++i) {
+      pose_xyt_t p;
+      p.utime = i;
+      p.x = static_cast<float>(i);
+      p.y = 0;
+      p.theta = 0;
+      w.write("TRUE_POSE", 1000 + i, p);
+    }
+  }
+  LogReader r(path);
+  int n = 0;
+  r.on<pose_xyt_t>("TRUE_POSE", [&](const pose_xyt_t& p, int64_t ts) {
+    EXPECT_EQ(ts, 1000 + n);
+    EXPECT_FLOAT_EQ(p.x, n);
+    ++n;
+  });
+  const auto& st = r.run();
+  EXPECT_EQ(n, 10);
+  EXPECT_EQ(st.events, 10);
+  EXPECT_FALSE(st.truncated);
+}
+
+TEST(LcmLog, SkipsATypeOfAnotherFingerprintWithOneWarning) {
+  const std::string path = temp_path("wrongtype.log");
+  {
+    LogWriter w(path);
+    timestamp_t t;
+    t.utime = 5;
+    for (int i = 0; i < 3; ++i) w.write("ODOMETRY", i, t);
+  }
+  LogReader r(path);
+  std::vector<std::string> warnings;
+  r.set_warning_sink([&](const std::string& w) { warnings.push_back(w); });
+  int n = 0;
+  r.on<odometry_t>("ODOMETRY", [&](const odometry_t&, int64_t) { ++n; });
+  const auto& st = r.run();
+  EXPECT_EQ(n, 0);
+  EXPECT_EQ(st.wrong_type, 3);
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find("ODOMETRY"), std::string::npos);
+}
+
+TEST(LcmLog, ReportsTruncation) {
+  const std::string path = temp_path("trunc.log");
+  {
+    LogWriter w(path);
+    pose_xyt_t p{};
+    for (int i = 0; i < 5; ++i) w.write("TRUE_POSE", i, p);
+  }
+  std::ifstream in(path, std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string cut = temp_path("trunc_cut.log");
+  std::ofstream(cut, std::ios::binary).write(bytes.data(), bytes.size() - 7);
+  LogReader r(cut);
+  r.set_warning_sink([](const std::string&) {});
+  int n = 0;
+  r.on<pose_xyt_t>("TRUE_POSE", [&](const pose_xyt_t&, int64_t) { ++n; });
+  EXPECT_TRUE(r.run().truncated);
+  EXPECT_EQ(n, 4);
+}
+
+TEST(LcmLog, MissingFileNamesIt) {
+  try {
+    LogReader r("/nonexistent/dir/x.log");
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/dir/x.log"), std::string::npos);
+  }
+}

@@ -1,0 +1,15 @@
+#pragma once
+// Trajectories as TUM text: "timestamp x y z qx qy qz qw" (seconds), readable by evo_ape / evo_rpe.
+#include <string>
+#include <vector>
+
+#include "common/pose.hpp"
+
+namespace botlab {
+
+// Writes poses (z = 0, rotation about z). Throws std::runtime_error naming the file on failure.
+void write_tum(const std::string& path, const std::vector<TimedPose>& poses);
+// Reads a TUM file. Throws std::runtime_error naming the file and line of the first bad line.
+std::vector<TimedPose> read_tum(const std::string& path);
+
+}  // namespace botlab
