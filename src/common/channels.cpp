@@ -19,7 +19,6 @@ void add_channel_flags(CLI::App& app, ChannelNames& n) {
   app.add_option("--imu-channel", n.imu, "mbot_imu_t")->capture_default_str()->group(g);
   app.add_option("--timesync-channel", n.timesync, "timestamp_t")->capture_default_str()->group(g);
   app.add_option("--goal-channel", n.goal, "pose_xyt_t goals for the motion planner")->capture_default_str()->group(g);
-  app.add_option("--frontiers-channel", n.frontiers, "frontier cells for the viewer")->capture_default_str()->group(g);
 }
 
 void add_lcm_url_flag(CLI::App& app, std::string& url) {

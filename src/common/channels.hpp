@@ -21,7 +21,6 @@ struct ChannelNames {
   std::string imu = "MBOT_IMU";
   std::string timesync = "MBOT_TIMESYNC";
   std::string goal = "MOTION_PLANNER_GOAL";   // goals for the motion planner (viewer click, command line)
-  std::string frontiers = "FRONTIERS";        // frontier cells, for the viewer
 };
 
 // Adds --lidar-channel, --odometry-channel, ... (one per field) to a CLI11 app.

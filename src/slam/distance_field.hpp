@@ -1,0 +1,39 @@
+#pragma once
+// THE distance field: for every cell, the Euclidean distance in metres from its centre to the centre of
+// the nearest occupied cell (log-odds above a threshold), by an exact distance transform (OpenCV's
+// DIST_MASK_PRECISE). The likelihood-field sensor model (Probabilistic Robotics 6.4) and the planner's
+// obstacle distance grid both read it. Compute it only when the map changes.
+#include <vector>
+
+#include "slam/occupancy_grid.hpp"
+
+namespace botlab {
+
+struct DistanceFieldParams {
+  int occupied_threshold = 0;     // a cell is an obstacle when its log-odds is above this
+  bool unknown_is_obstacle = false;
+  float max_distance_m = 1e9f;    // distances are clamped to this (a sensor model needs only ~1 m)
+};
+
+class DistanceField {
+ public:
+  DistanceField() = default;
+  DistanceField(const OccupancyGrid& grid, const DistanceFieldParams& params = {});
+
+  const GridGeometry& geometry() const { return geometry_; }
+  float operator()(int x, int y) const { return dist_[geometry_.index(x, y)]; }
+  float at_index(std::size_t i) const { return dist_[i]; }
+  // Distance at a cell, or max_distance outside the grid.
+  float value_or_max(int x, int y) const { return geometry_.contains(x, y) ? (*this)(x, y) : max_distance_; }
+  const std::vector<float>& values() const { return dist_; }
+  // True when the grid had no obstacle at all (every distance is then max_distance).
+  bool empty_of_obstacles() const { return no_obstacles_; }
+
+ private:
+  GridGeometry geometry_;
+  std::vector<float> dist_;
+  float max_distance_ = 1e9f;
+  bool no_obstacles_ = true;
+};
+
+}  // namespace botlab
