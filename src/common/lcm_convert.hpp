@@ -15,7 +15,7 @@ struct ScanImportParams {
   double min_range_m = 0.15;        // shorter ranges are inside the robot: no return
   double max_range_m = 12.0;        // longer ranges: no return
   double scan_period_s = 0.2;       // one revolution; used when the message's times do not span the scan
-  double min_time_span_s = 0.02;    // times spanning less than this are respread over scan_period_s
+  double min_time_span_s = 0.002;   // times spanning less than this (a scan stamped at once) are respread
   // Where the revolution starts relative to utime when times are respread: the beams get times
   // utime + start_offset_s * period ... utime + (start_offset_s + 1) * period (botlab: utime = start).
   double start_offset_s = 0.0;
