@@ -7,8 +7,10 @@ DEB_PACKAGES=(
   liblcm-dev liblcm-bin libglib2.0-dev            # lcm-gen, lcm-logger, lcm-logplayer, the C/C++ library
   libeigen3-dev libopencv-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libbenchmark-dev
+  zlib1g-dev                          # gzip CARMEN logs (carmen2lcm)
   clang libclang-rt-14-dev            # libFuzzer targets and sanitizer runtime
   xvfb x11-apps xauth                 # the viewer's window test runs under Xvfb
+  x11-utils xdotool                   # botgui window test: xwd screenshots, a scripted right click
   python3 python3-pip python3-venv
 )
 PY_PACKAGES=(numpy matplotlib rosbags lcm)

@@ -11,3 +11,8 @@ if [ "${BOTLAB_SKIP_SANITIZE:-0}" != 1 ]; then
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     ctest --test-dir build-sanitize --output-on-failure -j "$(nproc)" -LE no-sanitize
 fi
+# CI: a short libFuzzer run of every fuzz target (FUZZ_SECONDS each, default 10; crashes are kept under
+# test/fuzz/crashes/ and replayed by the fuzz_replay_* tests above from then on).
+if [ "${CI:-}" = true ]; then
+  bash scripts/fuzz.sh
+fi

@@ -17,6 +17,12 @@ bool scan_from_msg(const lidar_t& msg, const ScanImportParams& p, LaserScan* out
     if (error) *error = "lidar_t arrays do not match num_ranges";
     return false;
   }
+  // Far beyond any clock (2^62 us is 146,000 years): garbage, and times derived from it would overflow.
+  constexpr int64_t kMaxAbsUtime = int64_t{1} << 62;
+  if (msg.utime > kMaxAbsUtime || msg.utime < -kMaxAbsUtime) {
+    if (error) *error = "lidar_t.utime " + std::to_string(msg.utime) + " is not a time";
+    return false;
+  }
   out->utime = msg.utime;
   out->ranges.resize(n);
   out->thetas.resize(n);
@@ -31,14 +37,19 @@ bool scan_from_msg(const lidar_t& msg, const ScanImportParams& p, LaserScan* out
   }
   bool monotonic = true;
   for (int i = 1; i < n; ++i) monotonic = monotonic && msg.times[i] >= msg.times[i - 1];
-  const int64_t span = msg.times[n - 1] - msg.times[0];
-  const bool respread = !monotonic || span < seconds_to_utime(p.min_time_span_s) ||
-                        span > seconds_to_utime(4.0 * p.scan_period_s);
-  if (!respread) {
+  // Differences in double: times from a corrupt message can be far enough apart to overflow int64.
+  const double span = static_cast<double>(msg.times[n - 1]) - static_cast<double>(msg.times[0]);
+  const bool respread = !monotonic || span < 1e6 * p.min_time_span_s || span > 4e6 * p.scan_period_s;
+  const double period_us = p.scan_period_s * 1e6;
+  const double start = static_cast<double>(msg.utime) + p.start_offset_s * period_us;
+  const double clock_offset = static_cast<double>(msg.times[0]) - static_cast<double>(msg.utime);
+  if (!respread && std::fabs(clock_offset) <= 1e6 * p.max_clock_offset_s) {
     for (int i = 0; i < n; ++i) out->times[i] = msg.times[i];
+  } else if (!respread) {
+    // Another clock: keep the measured spacing (span is small here, so no overflow), start at `start`.
+    const auto first = static_cast<int64_t>(std::llround(start));
+    for (int i = 0; i < n; ++i) out->times[i] = first + (msg.times[i] - msg.times[0]);
   } else {
-    const double period_us = p.scan_period_s * 1e6;
-    const double start = static_cast<double>(msg.utime) + p.start_offset_s * period_us;
     for (int i = 0; i < n; ++i) {
       const double frac = n > 1 ? static_cast<double>(i) / (n - 1) : 0.0;
       out->times[i] = static_cast<int64_t>(std::llround(start + frac * period_us));

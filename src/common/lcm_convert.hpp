@@ -15,15 +15,20 @@ struct ScanImportParams {
   double min_range_m = 0.15;        // shorter ranges are inside the robot: no return
   double max_range_m = 12.0;        // longer ranges: no return
   double scan_period_s = 0.2;       // one revolution; used when the message's times do not span the scan
-  double min_time_span_s = 0.002;   // times spanning less than this (a scan stamped at once) are respread
+  double min_time_span_s = 0.005;   // times spanning less than this (a scan stamped at once; real botlab
+                                    // drivers: 0.2-3.5 ms) are respread; a SICK sweep (13 ms) is kept
   // Where the revolution starts relative to utime when times are respread: the beams get times
   // utime + start_offset_s * period ... utime + (start_offset_s + 1) * period (botlab: utime = start).
   double start_offset_s = 0.0;
+  // Beam times further than this from utime come from another clock (a sensor's own clock): they keep
+  // their spacing but are moved so the first beam is at utime + start_offset_s * period.
+  double max_clock_offset_s = 1.0;
 };
 
 // Checks and normalises a lidar_t. Returns false and sets *error when the message is unusable
 // (num_ranges <= 0 or not matching the arrays). Bad beams become no-returns; times that do not span a
-// revolution (real drivers stamp a whole scan at once) or run backwards are spread over the period.
+// revolution (real drivers stamp a whole scan at once) or run backwards are spread over the period;
+// times on another clock than utime are moved onto utime's (see max_clock_offset_s).
 bool scan_from_msg(const lidar_t& msg, const ScanImportParams& params, LaserScan* out, std::string* error);
 
 lidar_t scan_to_msg(const LaserScan& scan);

@@ -1,5 +1,6 @@
 #pragma once
-// Reading and writing LCM log files (lcm-logger's format) through LCM's own log file API.
+// Reading and writing LCM log files (lcm-logger's format). Writing goes through LCM's log file API;
+// reading parses the format itself so corrupt bytes cost only the events they hit (see lcm_log.cpp).
 // The reader dispatches typed messages by channel; a message whose fingerprint does not match the
 // registered type is skipped with one warning per channel, never decoded as garbage.
 #include <cstdint>
@@ -14,6 +15,8 @@
 
 #include <lcm/lcm-cpp.hpp>
 
+#include "common/lcm_decode.hpp"
+
 namespace botlab {
 
 struct LogReadStats {
@@ -24,6 +27,8 @@ struct LogReadStats {
   int64_t first_utime = 0;       // log timestamps of the first and last events
   int64_t last_utime = 0;
   bool truncated = false;        // the file ended in the middle of an event
+  int64_t resyncs = 0;           // corrupt event headers skipped by searching for the next sync word
+  int64_t skipped_bytes = 0;     // bytes between complete events that were not part of one (corruption)
 };
 
 class LogReader {
@@ -36,8 +41,7 @@ class LogReader {
   void on(const std::string& channel, std::function<void(const Msg&, int64_t)> fn) {
     handlers_[channel] = [fn, channel, this](const void* data, int len, int64_t ts) {
       Msg msg;
-      const int r = msg.decode(data, 0, len);
-      if (r < 0) {
+      if (!decode_message(data, len, &msg)) {
         if (len >= 8 && !has_fingerprint(data, Msg::getHash())) {
           ++stats_.wrong_type;
           warn_once(channel, "channel " + channel + " carries a type whose fingerprint is not " +
@@ -54,6 +58,10 @@ class LogReader {
     };
   }
 
+  // Registers a handler that sees every event, raw, before the channel handlers:
+  // fn(channel, data, len, log_utime). For tools that inspect logs of any type (log_info, copying).
+  void on_any(std::function<void(const std::string&, const void*, int, int64_t)> fn) { any_ = std::move(fn); }
+
   // Reads one event and dispatches it. Returns false at the end of the file.
   bool step();
   // Reads to the end (or until keep_going() returns false).
@@ -68,13 +76,18 @@ class LogReader {
 
  private:
   static bool has_fingerprint(const void* data, int64_t hash);
+  bool end_of_log();
+  int64_t current_file_size();
   void warn_once(const std::string& key, const std::string& text);
 
   std::string path_;
   std::unique_ptr<lcm::LogFile> log_;
   int64_t file_size_ = 0;
   int64_t last_good_pos_ = 0;  // file position after the last complete event
+  std::string channel_;        // the current event (reused buffers)
+  std::vector<uint8_t> data_;
   std::map<std::string, std::function<void(const void*, int, int64_t)>> handlers_;
+  std::function<void(const std::string&, const void*, int, int64_t)> any_;
   std::set<std::string> warned_;
   std::function<void(const std::string&)> warn_;
   LogReadStats stats_;

@@ -88,3 +88,25 @@ TEST(LcmLog, MissingFileNamesIt) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent/dir/x.log"), std::string::npos);
   }
 }
+
+TEST(LcmLog, OnAnySeesEveryEventRawBeforeTypedHandlers) {
+  const std::string path = temp_path("onany.log");
+  {
+    LogWriter w(path);
+    pose_xyt_t p{};
+    timestamp_t t{};
+    w.write("TRUE_POSE", 10, p);
+    w.write("MBOT_TIMESYNC", 20, t);
+  }
+  LogReader r(path);
+  std::vector<std::string> seen;
+  r.on<pose_xyt_t>("TRUE_POSE", [&](const pose_xyt_t&, int64_t) { seen.push_back("typed"); });
+  r.on_any([&](const std::string& ch, const void*, int len, int64_t ts) {
+    seen.push_back(ch + ":" + std::to_string(len) + "@" + std::to_string(ts));
+  });
+  r.run();
+  ASSERT_EQ(seen.size(), 3u);
+  EXPECT_EQ(seen[0], "TRUE_POSE:" + std::to_string(pose_xyt_t{}.getEncodedSize()) + "@10");
+  EXPECT_EQ(seen[1], "typed");
+  EXPECT_EQ(seen[2], "MBOT_TIMESYNC:" + std::to_string(timestamp_t{}.getEncodedSize()) + "@20");
+}

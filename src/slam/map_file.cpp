@@ -1,5 +1,6 @@
 #include "slam/map_file.hpp"
 
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -15,14 +16,17 @@ struct Cursor {
   const char* p;
   const char* end;
   int line = 1;
+  // "Space" is std::isspace everywhere (token() stops at it), so every loop over tokens advances:
+  // a '\v' or '\f' that token() stopped at but skip_space() did not skip used to loop forever.
+  static bool space(char ch) { return std::isspace(static_cast<unsigned char>(ch)) != 0; }
   void skip_space() {
-    while (p < end && (*p == ' ' || *p == '\t' || *p == '\r' || *p == '\n')) {
+    while (p < end && space(*p)) {
       if (*p == '\n') ++line;
       ++p;
     }
   }
   void skip_inline_space() {
-    while (p < end && (*p == ' ' || *p == '\t' || *p == '\r')) ++p;
+    while (p < end && *p != '\n' && space(*p)) ++p;
   }
   std::string token() {
     const char* s = p;
@@ -61,13 +65,14 @@ OccupancyGrid parse_map(const std::string& text, const std::string& name) {
   c.skip_inline_space();
   if (c.p < c.end && *c.p != '\n') fail(name, c.line, "bad header: expected 5 numbers, found more");
   if (w != std::floor(w) || h != std::floor(h)) fail(name, c.line, "bad header: width and height must be integers");
-  if (w <= 0 || h <= 0)
-    fail(name, c.line, "bad header: size " + std::to_string(static_cast<long long>(w)) + " x " +
-                           std::to_string(static_cast<long long>(h)) + " is not positive");
+  // The size as written (a header may say 1e30: converting that to an integer would be undefined).
+  std::ostringstream size;
+  size.precision(15);
+  size << w << " x " << h;
+  if (w <= 0 || h <= 0) fail(name, c.line, "bad header: size " + size.str() + " is not positive");
   if (w > kMaxMapSide || h > kMaxMapSide)
-    fail(name, c.line, "bad header: size " + std::to_string(static_cast<long long>(w)) + " x " +
-                           std::to_string(static_cast<long long>(h)) + " exceeds the limit of " +
-                           std::to_string(kMaxMapSide) + " cells a side");
+    fail(name, c.line, "bad header: size " + size.str() + " exceeds the limit of " + std::to_string(kMaxMapSide) +
+                           " cells a side (refused before allocating)");
   if (!(res > 0.0) || res > 100.0) fail(name, c.line, "bad header: meters_per_cell must be in (0, 100]");
 
   GridGeometry g{ox, oy, res, static_cast<int>(w), static_cast<int>(h)};

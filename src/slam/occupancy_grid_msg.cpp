@@ -29,11 +29,14 @@ bool grid_from_msg(const occupancy_grid_t& m, OccupancyGrid* out, std::string* e
     return bad("size " + std::to_string(m.width) + " x " + std::to_string(m.height) + " out of range");
   if (static_cast<int64_t>(m.width) * m.height != m.num_cells || m.cells.size() != static_cast<size_t>(m.num_cells))
     return bad("num_cells does not equal width x height");
-  if (!(m.meters_per_cell > 0.0f) || !std::isfinite(m.origin_x) || !std::isfinite(m.origin_y))
-    return bad("bad origin or meters_per_cell");
+  if (!std::isfinite(m.origin_x) || !std::isfinite(m.origin_y)) return bad("origin is not finite");
   // The wire carries floats: round to the micrometre so 0.05f reads back as 0.05.
   auto um = [](float v) { return std::round(static_cast<double>(v) * 1e6) / 1e6; };
-  GridGeometry g{um(m.origin_x), um(m.origin_y), um(m.meters_per_cell), m.width, m.height};
+  const double res = um(m.meters_per_cell);
+  // The .map reader's bounds; also refuses inf, NaN and sizes that round to 0 (a division by zero later).
+  if (!(res > 0.0 && res <= 100.0)) return bad("meters_per_cell " + std::to_string(m.meters_per_cell) +
+                                               " is not in (0, 100]");
+  GridGeometry g{um(m.origin_x), um(m.origin_y), res, m.width, m.height};
   *out = OccupancyGrid(g);
   out->cells() = m.cells;
   for (auto& c : out->cells()) c = c < kLogOddsMin ? kLogOddsMin : c;

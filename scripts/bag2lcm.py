@@ -1,0 +1,164 @@
+#!/usr/bin/env python3
+"""bag2lcm IN.bag OUT.log: imports a ROS 1 bag's sensor_msgs/LaserScan and nav_msgs/Odometry topics
+into an LCM log (LIDAR as lidar_t, botlab convention; ODOMETRY as odometry_t), keeping the original
+header stamps as each message's utime and as the log's event timestamps.
+
+Conventions (../shared/DESIGN.md section 3):
+  - LaserScan angles are counter-clockwise; botlab's thetas are clockwise:
+    theta_i = -(angle_min + i * angle_increment).
+  - Ranges outside [range_min, range_max], NaN or inf become 0 (no return).
+  - Beam times: header.stamp is the first beam's time (the ROS convention); beam i is at
+    stamp + i * time_increment, or, when the scan has no time_increment, spread over --sweep-time
+    (a SICK's mirror turns at 75 Hz: 13.3 ms), so that readers do not respread them.
+  - Odometry: x, y of pose.pose.position, theta = yaw of the orientation quaternion.
+
+Run through the build's wrapper (BUILD/bin/bag2lcm), which puts the generated Python message
+modules (BUILD/gen/python) on PYTHONPATH; or set PYTHONPATH yourself / pass --lcmtypes DIR.
+"""
+import argparse
+import math
+import os
+import sys
+import time
+
+
+def parse_args(argv):
+    p = argparse.ArgumentParser(prog="bag2lcm", description=__doc__.split("\n\n")[0],
+                                formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("bag", help="ROS 1 bag (.bag)")
+    p.add_argument("output", help="LCM log to write")
+    p.add_argument("--scan-topic", default="/scan", help="sensor_msgs/LaserScan topic (default /scan)")
+    p.add_argument("--odom-topic", default="/odom", help="nav_msgs/Odometry topic (default /odom)")
+    p.add_argument("--lidar-channel", default="LIDAR", help="LCM channel for scans (default LIDAR)")
+    p.add_argument("--odometry-channel", default="ODOMETRY", help="LCM channel for odometry (default ODOMETRY)")
+    p.add_argument("--sweep-time", type=float, default=0.0133,
+                   help="seconds one scan takes, for scans without time_increment (default 0.0133)")
+    p.add_argument("--bag-time", action="store_true",
+                   help="use the bag's record times instead of the header stamps")
+    p.add_argument("--max-messages", type=int, default=0, help="stop after this many imported messages (0: all)")
+    p.add_argument("--lcmtypes", default=None, help="directory of the generated Python lcmtypes (BUILD/gen/python)")
+    p.add_argument("--quiet", action="store_true", help="no progress output")
+    return p.parse_args(argv)
+
+
+def fail(msg):
+    sys.stderr.write("bag2lcm: %s\n" % msg)
+    sys.exit(1)
+
+
+def stamp_utime(stamp):
+    return int(stamp.sec) * 1000000 + int(round(int(stamp.nanosec) / 1000.0))
+
+
+def yaw_of(q):
+    return math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
+
+
+def scan_to_lidar(msg, utime, sweep_time, lidar_t):
+    ranges = [float(r) for r in msg.ranges]
+    n = len(ranges)
+    lo, hi = float(msg.range_min), float(msg.range_max)
+    out = lidar_t()
+    out.utime = utime
+    out.num_ranges = n
+    out.ranges = [r if (math.isfinite(r) and lo <= r <= hi and r > 0.0) else 0.0 for r in ranges]
+    a0, da = float(msg.angle_min), float(msg.angle_increment)
+    out.thetas = [-(a0 + i * da) for i in range(n)]
+    dt_us = float(msg.time_increment) * 1e6
+    if not (dt_us > 0.0 and math.isfinite(dt_us)):
+        dt_us = sweep_time * 1e6 / (n - 1) if n > 1 else 0.0
+    out.times = [utime + int(round(i * dt_us)) for i in range(n)]
+    intens = list(msg.intensities)
+    out.intensities = [float(v) for v in intens] if len(intens) == n else [0.0] * n
+    return out
+
+
+def odom_to_msg(msg, utime, odometry_t):
+    out = odometry_t()
+    out.utime = utime
+    out.x = float(msg.pose.pose.position.x)
+    out.y = float(msg.pose.pose.position.y)
+    out.theta = yaw_of(msg.pose.pose.orientation)
+    return out
+
+
+def main(argv):
+    args = parse_args(argv)
+    if args.lcmtypes:
+        sys.path.insert(0, args.lcmtypes)
+    try:
+        from lidar_t import lidar_t
+        from odometry_t import odometry_t
+    except ImportError:
+        fail("cannot import the generated lcmtypes (lidar_t, odometry_t): run BUILD/bin/bag2lcm, "
+             "or pass --lcmtypes BUILD/gen/python")
+    try:
+        import lcm
+        from rosbags.rosbag1 import Reader
+        from rosbags.typesys import Stores, get_typestore
+    except ImportError as e:
+        fail("missing Python package (%s): run scripts/setup.sh (PyPI rosbags and lcm)" % e)
+    if not os.path.isfile(args.bag):
+        fail("%s: no such file" % args.bag)
+
+    typestore = get_typestore(Stores.ROS1_NOETIC)
+    t0 = time.monotonic()
+    counts = {"scans": 0, "odometry": 0}
+    first = last = None
+    beams = set()
+    try:
+        reader = Reader(args.bag)
+        reader.open()
+    except Exception as e:  # rosbags raises its own error types for unreadable bags
+        fail("%s: cannot read the bag: %s" % (args.bag, e))
+    try:
+        wanted = {}
+        for c in reader.connections:
+            if c.topic == args.scan_topic and c.msgtype.endswith("LaserScan"):
+                wanted[c.topic] = "scan"
+            elif c.topic == args.odom_topic and c.msgtype.endswith("Odometry"):
+                wanted[c.topic] = "odom"
+        topics = {c.topic: c.msgtype for c in reader.connections}
+        for topic, kind in ((args.scan_topic, "scan"), (args.odom_topic, "odom")):
+            if topic not in wanted:
+                have = ", ".join("%s (%s)" % t for t in sorted(topics.items()))
+                sys.stderr.write("bag2lcm: warning: no %s topic %s in the bag; topics: %s\n"
+                                 % ("LaserScan" if kind == "scan" else "Odometry", topic, have))
+        if not wanted:
+            fail("nothing to import")
+        conns = [c for c in reader.connections if c.topic in wanted]
+        total = sum(c.msgcount for c in conns)
+        out = lcm.EventLog(args.output, "w", overwrite=True)
+        done = 0
+        for conn, bag_time, raw in reader.messages(connections=conns):
+            msg = typestore.deserialize_ros1(raw, conn.msgtype)
+            utime = int(bag_time // 1000) if args.bag_time else stamp_utime(msg.header.stamp)
+            if wanted[conn.topic] == "scan":
+                m = scan_to_lidar(msg, utime, args.sweep_time, lidar_t)
+                out.write_event(utime, args.lidar_channel, m.encode())
+                counts["scans"] += 1
+                beams.add(m.num_ranges)
+            else:
+                m = odom_to_msg(msg, utime, odometry_t)
+                out.write_event(utime, args.odometry_channel, m.encode())
+                counts["odometry"] += 1
+            first = utime if first is None else min(first, utime)
+            last = utime if last is None else max(last, utime)
+            done += 1
+            if not args.quiet and done % 5000 == 0:
+                sys.stderr.write("bag2lcm: %d / %d messages\n" % (done, total))
+            if args.max_messages and done >= args.max_messages:
+                break
+        out.close()
+    finally:
+        reader.close()
+    elapsed = time.monotonic() - t0
+    print("%s -> %s: %d scans on %s (%s beams), %d odometry on %s, %.3f s .. %.3f s, in %.1f s"
+          % (args.bag, args.output, counts["scans"], args.lidar_channel,
+             ",".join(str(b) for b in sorted(beams)) or "-", counts["odometry"], args.odometry_channel,
+             (first or 0) * 1e-6, (last or 0) * 1e-6, elapsed))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))

@@ -1,0 +1,103 @@
+// explore_bench: the closed exploration loop in one process on simulated time (explore_loop.hpp).
+//   explore_bench WORLD [--json OUT] [--out DIR] [--seed N] [--slam full|truth] [--max-time S]
+//                 [--odometry-error-scale K] [--particles N] [--events]
+// WORLD: a .world file or any .map (occupied cells are walls); the robot starts at (0,0,0).
+// --out DIR keeps DIR/map.map, DIR/trajectory.tum (SLAM), DIR/truth.tum and DIR/run.log (LCM log).
+// Exit code: 0 when the run meets the targets, 1 when not, 2 on bad input.
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+
+#include "common/tum.hpp"
+#include "explore/explore_log.hpp"
+#include "explore/explore_loop.hpp"
+#include "explore/explore_report.hpp"
+#include "sim/world.hpp"
+#include "slam/map_file.hpp"
+
+int main(int argc, char** argv) {
+  using namespace botlab;
+  CLI::App app{"In-process exploration benchmark: simulator + SLAM + exploration + controller on simulated time"};
+  std::string world_path, json_path, out_dir, slam_mode = "full";
+  uint32_t seed = 1;
+  double odo_scale = 1.0;
+  int particles = 0;
+  bool events = false, quiet = false;
+  ExploreLoopParams p;
+  app.add_option("world", world_path, "a .world file or a .map (occupied cells are walls)")->required()
+      ->check(CLI::ExistingFile);
+  app.add_option("--json", json_path, "write the result as JSON here");
+  app.add_option("--out", out_dir, "keep map.map, trajectory.tum, truth.tum and run.log in this directory");
+  app.add_option("--seed", seed, "seed of the simulator and of SLAM's particle filter")->capture_default_str();
+  app.add_option("--slam", slam_mode, "full: SLAM from LIDAR + ODOMETRY; truth: mapping from the true poses")
+      ->capture_default_str()->check(CLI::IsMember({"full", "truth"}));
+  app.add_option("--max-time", p.max_sim_s, "give up after this many simulated seconds")->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app.add_option("--odometry-error-scale", odo_scale,
+                 "scale the simulator's systematic odometry error (0 = perfect, 1 = default)")
+      ->capture_default_str()->check(CLI::NonNegativeNumber);
+  app.add_option("--slip-sigma", p.sim.odometry.slip_sigma, "random wheel slip (stationary std. dev.)")
+      ->capture_default_str()->check(CLI::NonNegativeNumber);
+  app.add_option("--particles", particles, "SLAM particles (default: SlamParams' default)")->check(CLI::PositiveNumber);
+  app.add_flag("--events", events, "print the exploration's events");
+  app.add_flag("-q,--quiet", quiet, "print only the result line");
+  CLI11_PARSE(app, argc, argv);
+
+  p.sim.seed = seed;
+  p.slam.pf.seed = seed;
+  if (particles > 0) p.slam.pf.num_particles = particles;
+  scale_odometry_error(&p.sim.odometry, odo_scale);
+  p.slam_mode = slam_mode == "full" ? ExploreSlamMode::kFull : ExploreSlamMode::kTruth;
+  World world;
+  try {
+    world = load_world(world_path);
+  } catch (const std::exception& e) {
+    std::cerr << "explore_bench: " << e.what() << "\n";
+    return 2;
+  }
+  const std::string name = std::filesystem::path(world_path).stem().string();
+  ExploreLogRecorder recorder;
+  ExploreResult r;
+  const auto w0 = std::chrono::steady_clock::now();
+  try {
+    ExploreLoop loop(std::move(world), p, out_dir.empty() ? ExploreTaps{} : recorder.taps());
+    r = loop.run();
+    r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+    if (!out_dir.empty()) {
+      std::filesystem::create_directories(out_dir);
+      save_map(out_dir + "/map.map", loop.map());
+      write_tum(out_dir + "/trajectory.tum", loop.slam_trajectory());
+      write_tum(out_dir + "/truth.tum", loop.true_trajectory());
+      recorder.save(out_dir + "/run.log");
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "explore_bench: " << e.what() << "\n";
+    return 2;
+  }
+  if (events)
+    for (const auto& e : r.events) std::cout << "  " << e << "\n";
+  nlohmann::json j = result_to_json(r);
+  j["world"] = world_path;
+  j["slam"] = slam_mode;
+  j["seed"] = seed;
+  j["odometry_error_scale"] = odo_scale;
+  if (!json_path.empty()) {
+    std::ofstream f(json_path);
+    if (!f) {
+      std::cerr << "explore_bench: cannot write " << json_path << "\n";
+      return 2;
+    }
+    f << j.dump(2) << "\n";
+  }
+  if (quiet) {
+    std::printf("%s %s time %.1f s coverage %.3f correlation %.3f home %.3f m collisions %d\n", name.c_str(),
+                r.completed ? "COMPLETE" : r.final_state.c_str(), r.exploration_time_s, r.coverage, r.correlation,
+                r.final_distance_m, r.collisions);
+  } else {
+    std::cout << result_to_text(name + " (" + slam_mode + " SLAM, seed " + std::to_string(seed) + ")", r);
+  }
+  return meets_targets(r) ? 0 : 1;
+}

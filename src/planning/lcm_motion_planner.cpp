@@ -1,0 +1,136 @@
+#include "planning/lcm_motion_planner.hpp"
+
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <iostream>
+
+#include <lcm/lcm-cpp.hpp>
+#include <lcmtypes/occupancy_grid_t.hpp>
+#include <lcmtypes/pose_xyt_t.hpp>
+#include <lcmtypes/robot_path_t.hpp>
+
+#include "common/lcm_convert.hpp"
+#include "common/time_utils.hpp"
+#include "planning/path_msg.hpp"
+#include "slam/occupancy_grid_msg.hpp"
+
+namespace botlab {
+namespace {
+
+std::atomic<bool> g_stop{false};
+extern "C" void on_signal(int) { g_stop = true; }
+
+// Receives the subscribed messages, hands them to the planner, publishes what it returns.
+struct Handler {
+  lcm::LCM* lcm;
+  const MotionPlannerRunOptions* opt;
+  MotionPlanner* planner;
+  OccupancyGrid grid;
+  int published = 0;
+
+  void publish(const std::optional<PlannedPath>& p) {
+    if (!p) return;
+    const robot_path_t msg = path_to_msg(p->poses, utime_now());
+    lcm->publish(opt->channels.controller_path, &msg);
+    ++published;
+    if (opt->quiet) return;
+    const PlanResult& r = p->result;
+    if (r.found()) {
+      std::fprintf(stderr, "motion_planner: %s: path of %zu poses, %.3f m (%s%s)\n", to_string(p->reason),
+                   p->poses.size(), path_length(p->poses), to_string(r.status),
+                   r.start_recovered ? ", start recovered" : "");
+      if (r.start_recovered) std::fprintf(stderr, "motion_planner:   %s\n", r.message.c_str());
+    } else {
+      std::fprintf(stderr, "motion_planner: %s: no path (%s): %s\n", to_string(p->reason), to_string(r.status),
+                   r.message.c_str());
+    }
+  }
+  void map(const lcm::ReceiveBuffer*, const std::string& channel, const occupancy_grid_t* m) {
+    std::string error;
+    if (!grid_from_msg(*m, &grid, &error)) {
+      std::cerr << "motion_planner: ignoring a bad map on " << channel << ": " << error << "\n";
+      return;
+    }
+    publish(planner->on_map(grid));
+  }
+  void pose(const lcm::ReceiveBuffer*, const std::string& channel, const pose_xyt_t* m) {
+    const TimedPose p = timed_pose_from_msg(*m);
+    if (!std::isfinite(p.pose.x) || !std::isfinite(p.pose.y) || !std::isfinite(p.pose.theta)) {
+      std::cerr << "motion_planner: ignoring a non-finite pose on " << channel << "\n";
+      return;
+    }
+    publish(planner->on_pose(p.pose));
+  }
+  void goal(const lcm::ReceiveBuffer*, const std::string& channel, const pose_xyt_t* m) {
+    const TimedPose p = timed_pose_from_msg(*m);
+    if (!std::isfinite(p.pose.x) || !std::isfinite(p.pose.y) || !std::isfinite(p.pose.theta)) {
+      std::cerr << "motion_planner: ignoring a non-finite goal on " << channel << "\n";
+      return;
+    }
+    if (!opt->quiet)
+      std::fprintf(stderr, "motion_planner: goal (%.3f, %.3f, %.3f)\n", p.pose.x, p.pose.y, p.pose.theta);
+    publish(planner->set_goal(p.pose));
+  }
+};
+
+void on_map(const lcm::ReceiveBuffer* rb, const std::string& channel, const occupancy_grid_t* m, Handler* h) {
+  h->map(rb, channel, m);
+}
+void on_pose(const lcm::ReceiveBuffer* rb, const std::string& channel, const pose_xyt_t* m, Handler* h) {
+  h->pose(rb, channel, m);
+}
+void on_goal(const lcm::ReceiveBuffer* rb, const std::string& channel, const pose_xyt_t* m, Handler* h) {
+  h->goal(rb, channel, m);
+}
+
+}  // namespace
+
+int run_motion_planner_live(const std::string& lcm_url, const MotionPlannerRunOptions& opt,
+                            const MotionPlannerParams& params) {
+  lcm::LCM lcm(lcm_url);
+  if (!lcm.good()) {
+    std::cerr << "motion_planner: cannot open LCM at " << lcm_url << "\n";
+    return 1;
+  }
+  MotionPlanner planner(params);
+  Handler h{&lcm, &opt, &planner, {}, 0};
+  if (opt.goal) planner.set_goal(*opt.goal);
+  const ChannelNames& ch = opt.channels;
+  // subscribeFunction (plain function pointers): GCC's UBSan flags LCM's member-pointer dispatch in
+  // subscribe() (a false positive that would fail the sanitizer run).
+  lcm.subscribeFunction(ch.slam_map, &on_map, &h);
+  lcm.subscribeFunction(ch.slam_pose, &on_pose, &h);
+  lcm.subscribeFunction(ch.goal, &on_goal, &h);
+  g_stop = false;
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  if (!opt.quiet)
+    std::cerr << "motion_planner: on " << lcm_url << " (" << ch.slam_map << " + " << ch.slam_pose << " + " << ch.goal
+              << " -> " << ch.controller_path << "); Ctrl-C to stop\n";
+  const double t0 = monotonic_seconds();
+  while (!g_stop) {
+    if (lcm.handleTimeout(100) < 0) {
+      std::cerr << "motion_planner: LCM receive failed\n";
+      return 1;
+    }
+    if (opt.once && h.published > 0) return 0;
+    if (opt.timeout_s > 0.0 && monotonic_seconds() - t0 > opt.timeout_s) {
+      if (!opt.quiet) std::cerr << "motion_planner: timeout after " << opt.timeout_s << " s\n";
+      return opt.once ? 2 : 0;
+    }
+  }
+  return 0;
+}
+
+int publish_goal(const std::string& lcm_url, const ChannelNames& channels, const Pose2D& goal) {
+  lcm::LCM lcm(lcm_url);
+  if (!lcm.good()) {
+    std::cerr << "motion_planner: cannot open LCM at " << lcm_url << "\n";
+    return 1;
+  }
+  const pose_xyt_t msg = pose_to_msg({utime_now(), goal});
+  return lcm.publish(channels.goal, &msg) == 0 ? 0 : 1;
+}
+
+}  // namespace botlab

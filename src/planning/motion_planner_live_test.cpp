@@ -1,0 +1,115 @@
+// Live test of the motion_planner process over LCM (ports 7730-7731, ttl=0): publish a map, a pose and
+// a goal, check that a safe CONTROLLER_PATH arrives.
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <lcm/lcm-cpp.hpp>
+#include <lcmtypes/occupancy_grid_t.hpp>
+#include <lcmtypes/pose_xyt_t.hpp>
+#include <lcmtypes/robot_path_t.hpp>
+
+#include "planning/obstacle_distance_grid.hpp"
+#include "planning/path_msg.hpp"
+#include "planning/path_safety.hpp"
+#include "planning/planning_test_grids.hpp"
+#include "slam/occupancy_grid_msg.hpp"
+
+namespace botlab {
+namespace {
+
+using namespace test;
+
+std::string url_for(int port) { return "udpm://239.255.76.67:" + std::to_string(port) + "?ttl=0"; }
+
+pid_t spawn(const std::vector<std::string>& args) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    std::vector<char*> argv;
+    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    execv(argv[0], argv.data());
+    _exit(127);
+  }
+  return pid;
+}
+
+// Waits for the child to exit (it does after --once); ends it by its pid if it does not.
+int reap(pid_t pid, double wait_s) {
+  int status = 0;
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(wait_s);
+  while (std::chrono::steady_clock::now() < end) {
+    if (waitpid(pid, &status, WNOHANG) == pid) return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  kill(pid, SIGTERM);
+  waitpid(pid, &status, 0);
+  return -2;
+}
+
+struct PathSink {
+  std::vector<robot_path_t> paths;
+};
+void on_path(const lcm::ReceiveBuffer*, const std::string&, const robot_path_t* m, PathSink* sink) {
+  sink->paths.push_back(*m);
+}
+
+// A 4 m x 2 m room with a wall across it and one door.
+OccupancyGrid room() {
+  OccupancyGrid g = free_grid(80, 40);
+  for (int y = 0; y < 40; ++y)
+    if (y < 26 || y > 34) g(40, y) = kOccCell;
+  return g;
+}
+
+// Publishes the map, the pose and (when send_goal) the goal every 100 ms until a path arrives.
+std::vector<robot_path_t> drive(int port, bool send_goal, const std::vector<std::string>& extra_args) {
+  const std::string exe = std::string(BOTLAB_BINARY_DIR) + "/src/planning/motion_planner";
+  std::vector<std::string> args{exe, "--lcm-url", url_for(port), "--once", "--timeout", "20", "-q"};
+  args.insert(args.end(), extra_args.begin(), extra_args.end());
+  lcm::LCM lcm(url_for(port));
+  EXPECT_TRUE(lcm.good());
+  PathSink sink;
+  // subscribeFunction: GCC's UBSan flags LCM's member-pointer dispatch of subscribe() (a false positive).
+  lcm.subscribeFunction("CONTROLLER_PATH", &on_path, &sink);
+  const pid_t pid = spawn(args);
+  EXPECT_GT(pid, 0);
+  const occupancy_grid_t map = grid_to_msg(room(), 1000);
+  pose_xyt_t pose{1000, 0.5f, 0.5f, 0.0f};
+  pose_xyt_t goal{1000, 3.5f, 0.5f, 0.0f};
+  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(15);
+  while (sink.paths.empty() && std::chrono::steady_clock::now() < end) {
+    lcm.publish("SLAM_MAP", &map);
+    lcm.publish("SLAM_POSE", &pose);
+    if (send_goal) lcm.publish("MOTION_PLANNER_GOAL", &goal);
+    lcm.handleTimeout(100);
+  }
+  EXPECT_EQ(reap(pid, 5.0), 0);
+  return sink.paths;
+}
+
+void expect_safe_path(const std::vector<robot_path_t>& paths) {
+  ASSERT_FALSE(paths.empty()) << "no CONTROLLER_PATH arrived";
+  const std::vector<Pose2D> path = path_from_msg(paths.front());
+  ASSERT_GE(path.size(), 3u);  // start, the door, goal
+  EXPECT_NEAR(path.front().x, 0.5, 1e-6);
+  EXPECT_NEAR(path.back().x, 3.5, 1e-6);
+  EXPECT_NEAR(path.back().y, 0.5, 1e-6);
+  ObstacleDistanceGrid d;
+  d.update(room());
+  const PathSafety s = check_path_safety(path, d, 0.1);
+  EXPECT_TRUE(s.safe) << s.problem;
+}
+
+TEST(MotionPlannerLive, GoalFromTheGoalChannel) { expect_safe_path(drive(7730, true, {})); }
+
+TEST(MotionPlannerLive, GoalFromTheCommandLine) { expect_safe_path(drive(7731, false, {"--goal", "3.5", "0.5"})); }
+
+}  // namespace
+}  // namespace botlab

@@ -1,0 +1,122 @@
+#pragma once
+// Graph SLAM for long logs (the approach of Cartographer / Karto, reduced to its core):
+//  - scan-matching odometry: each node scan is matched (slam/scan_matcher.hpp) against a rolling local
+//    map made of the end points of the last `local_map_nodes` nodes at their current estimates, from
+//    the guess that wheel odometry gives;
+//  - a pose graph (slam/pose_graph.hpp): a node per scan that moved at least node_min_distance_m or
+//    node_min_angle_rad by odometry; edges between consecutive nodes from the scan match;
+//  - loop closing: nodes are grouped into submaps of `submap_nodes` scans, each a likelihood grid in
+//    the frame of its first node; every `loop_every_nodes`-th node is matched against finished submaps
+//    passing within loop_search_radius_m of it (by the current estimate) with a wide window, and a
+//    match scoring at least loop_min_score becomes a Huber-weighted edge; the graph is optimised
+//    after every `optimize_every_closures` closures and at the end.
+// The first scan is the origin (0, 0, 0) (DESIGN.md section 3). A scan that makes no node gets the pose of the last node composed with the odometry since it.
+// The final map is rebuilt from the optimised poses by the shared mapper (slam/mapping.hpp).
+// Plain library: feed scans with odometry, read poses and the map.
+#include <cstdint>
+#include <vector>
+
+#include "common/laser_scan.hpp"
+#include "common/pose.hpp"
+#include "slam/mapping.hpp"
+#include "slam/moving_laser_scan.hpp"
+#include "slam/occupancy_grid.hpp"
+#include "slam/pose_graph.hpp"
+#include "slam/scan_matcher.hpp"
+
+namespace botlab {
+
+struct GraphSlamParams {
+  // Nodes.
+  double node_min_distance_m = 0.2;
+  double node_min_angle_rad = 0.0873;   // 5 degrees
+  // Beams used for matching: every match_beam_stride-th beam with range in [min, max].
+  int match_beam_stride = 2;
+  float min_range_m = 0.2f;
+  float max_range_m = 20.0f;
+  // Rolling local map.
+  int local_map_nodes = 25;
+  MatchGridParams local_grid{0.05, 0.1f, 1.0f, 1.0};
+  ScanMatchParams local_match{0.3, 0.1745, 1, 0.01745, true, 20, 0.3, 0.2};  // +-0.3 m, +-10 deg
+  double local_min_score = 0.3;        // below: the match is not trusted and odometry is used
+  // Edge uncertainties (standard deviations).
+  double match_sigma_xy_m = 0.02, match_sigma_theta_rad = 0.01;
+  double odom_sigma_xy_m = 0.1, odom_sigma_theta_rad = 0.05;
+  // Loop closing.
+  bool loop_closing = true;
+  int submap_nodes = 20;
+  MatchGridParams submap_grid{0.05, 0.1f, 1.0f, 1.0};
+  // Loop matches in two stages (Olson 2009's multi-resolution idea reduced to a coarse-then-fine
+  // search on one grid): a wide search at 15 cm / 1.5 deg steps without refinement, then a narrow one
+  // at 5 cm / 0.5 deg steps around its best with Gauss-Newton. ~10x fewer lookups than one fine search.
+  ScanMatchParams loop_match{1.2, 0.349, 3, 0.0262, false, 20, 0.3, 0.3};    // +-1.2 m, +-20 deg
+  ScanMatchParams loop_refine_match{0.15, 0.0524, 1, 0.00873, true, 20, 0.3, 0.3};  // +-0.15 m, +-3 deg
+  double loop_search_radius_m = 4.0;   // a submap is a candidate when one of its nodes is this close
+  int loop_every_nodes = 3;
+  int loop_skip_recent_submaps = 2;    // the submaps still overlapping the local map are not candidates
+  double loop_min_score = 0.65;        // 0.6 on Intel: 0.0957 m; 0.65: 0.0951 m (optimising every 20 closures)
+  double loop_min_coarse_score = 0.3;  // the coarse stage must reach this to be refined
+  double loop_sigma_xy_m = 0.05, loop_sigma_theta_rad = 0.02;
+  int optimize_every_closures = 4;
+  PoseGraphParams optimizer{15, 1.0, 1e-5};
+  // Final map.
+  MappingParams mapping{3, 2, 20.0f, 0.025f, false, 1};
+  double map_meters_per_cell = 0.05;
+};
+
+struct GraphSlamStats {
+  int scans = 0, nodes = 0;
+  int local_matches_rejected = 0;
+  int loop_attempts = 0, loop_closures = 0, optimizations = 0;
+};
+
+class GraphSlam {
+ public:
+  explicit GraphSlam(const GraphSlamParams& params = {});
+  // One scan with the odometry poses at its start and end times (any odometry frame).
+  void add_scan(const LaserScan& scan, const Pose2D& odom_start, const Pose2D& odom_end);
+  // Final optimisation (call once at the end of the log).
+  void finish();
+
+  // One pose per scan, stamped with the scan's utime (the pose at its start time).
+  std::vector<TimedPose> trajectory() const;
+  // The occupancy grid rebuilt from the node scans at their optimised poses.
+  OccupancyGrid build_map() const;
+  const PoseGraph& graph() const { return graph_; }
+  const GraphSlamStats& stats() const { return stats_; }
+
+ private:
+  struct Node {
+    std::vector<ScanRay> rays;      // in the end-pose frame
+    std::vector<Point2f> points;    // matching end points (strided)
+    Pose2D odom_end;
+  };
+  struct Submap {
+    int first = 0, last = 0;        // node range [first, last]
+    MatchGrid grid;                 // in the frame of node `first`
+  };
+  struct ScanRecord {
+    int64_t utime = 0;
+    int node = -1;                  // last node at or before the scan
+    Pose2D from_node;               // scan's start pose in that node's frame (odometry)
+  };
+  void add_node(const Pose2D& estimate, const Pose2D& odom_end);
+  void rebuild_local_map();
+  void close_submap_if_full();
+  void try_loop_closures(int node);
+
+  GraphSlamParams params_;
+  PoseGraph graph_;
+  std::vector<Node> nodes_;
+  std::vector<Submap> submaps_;
+  std::vector<ScanRecord> scans_;
+  MatchGrid local_map_;
+  ScanMatcher local_matcher_, loop_matcher_, loop_refiner_;
+  std::vector<ScanRay> rays_;       // scratch
+  std::vector<Point2f> points_, local_points_;
+  int submap_start_ = 0;
+  int closures_since_opt_ = 0;
+  GraphSlamStats stats_;
+};
+
+}  // namespace botlab

@@ -1,0 +1,169 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <random>
+
+#include "slam/mcl_test_world.hpp"
+#include "slam/particle_filter.hpp"
+
+using namespace botlab;
+using namespace botlab::mcltest;
+
+TEST(LowVarianceResample, CountsStayWithinOneOfNTimesTheWeight) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int n : {10, 100, 1000}) {
+    for (int m : {7, 100, 1000}) {
+      std::vector<double> w(n);
+      double sum = 0;
+      for (double& x : w) sum += (x = std::pow(u(rng), 3));
+      for (double& x : w) x /= sum;
+      std::vector<int> idx;
+      low_variance_resample(w, m, u(rng) / m, &idx);
+      ASSERT_EQ(static_cast<int>(idx.size()), m);
+      std::vector<int> count(n, 0);
+      for (int i : idx) ++count[i];
+      for (int i = 0; i < n; ++i) EXPECT_LE(std::fabs(count[i] - m * w[i]), 1.0 + 1e-9) << n << " " << m << " " << i;
+    }
+  }
+}
+
+namespace {
+struct RunStats {
+  double mean_pos = 0, max_pos = 0, mean_head = 0;
+  int first_good = -1;   // first scan from which every error stays within 10 cm and 5 degrees
+  int scans = 0;
+};
+
+// Drives the loop of the test room for `scans` scans (5 Hz) and localizes with `pf`; errors are
+// counted from scan `skip` on.
+RunStats run(ParticleFilter& pf, int scans, int skip, uint32_t seed) {
+  const auto boxes = room();
+  std::mt19937 rng(seed);
+  Odometry odo(seed + 1);
+  RunStats s;
+  int counted = 0;
+  for (int k = 0; k < scans; ++k) {
+    const double t0 = 0.2 * k, t1 = t0 + 0.2;
+    const Pose2D o0 = odo.at(truth_at, t0), o1 = odo.at(truth_at, t1);
+    const LaserScan scan = simulate_scan(boxes, truth_at, t0, {}, rng);
+    const Pose2D est = pf.update(scan, o0, o1);
+    const Pose2D truth = truth_at(t1);
+    const double pe = distance(est, truth), he = std::fabs(angle_diff(est.theta, truth.theta));
+    const bool good = pe < 0.1 && he < deg2rad(5);
+    if (!good) s.first_good = -1;
+    else if (s.first_good < 0) s.first_good = k;
+    if (k < skip) continue;
+    s.mean_pos += pe, s.mean_head += he, s.max_pos = std::max(s.max_pos, pe);
+    ++counted;
+  }
+  s.mean_pos /= counted, s.mean_head /= counted;
+  s.scans = scans;
+  std::printf("  %d scans: mean position error %.4f m, max %.4f m, mean heading error %.3f deg; "
+              "within 10 cm / 5 deg from scan %d on\n",
+              scans, s.mean_pos, s.max_pos, rad2deg(s.mean_head), s.first_good);
+  return s;
+}
+}  // namespace
+
+TEST(ParticleFilter, TracksTheRobotInTheTestRoom) {
+  ParticleFilter pf;
+  pf.set_map(room_map(room()));
+  pf.initialize_at(truth_at(0.0));
+  const RunStats s = run(pf, 150, 3, 21);
+  RecordProperty("mean_pos_m", std::to_string(s.mean_pos));
+  EXPECT_LT(s.mean_pos, 0.03);
+  EXPECT_LT(s.max_pos, 0.10);
+  EXPECT_LT(s.mean_head, deg2rad(1.5));
+  EXPECT_GE(s.first_good, 0);
+  EXPECT_GT(pf.quality().best_log_likelihood_per_beam, pf.params().lost_log_likelihood_per_beam);
+  EXPECT_FALSE(pf.quality().lost);
+}
+
+TEST(ParticleFilter, SameSeedSameEstimates) {
+  ParticleFilterParams p;
+  p.num_particles = 200;
+  ParticleFilter a(p), b(p);
+  a.set_map(room_map(room()));
+  b.set_map(room_map(room()));
+  a.initialize_at(truth_at(0.0));
+  b.initialize_at(truth_at(0.0));
+  const RunStats sa = run(a, 20, 0, 5), sb = run(b, 20, 0, 5);
+  EXPECT_EQ(sa.mean_pos, sb.mean_pos);
+  EXPECT_EQ(a.estimate().x, b.estimate().x);
+}
+
+// Kidnapped start: the filter is told the robot is 1 m and 90 degrees away from where it is.
+constexpr int kKidnapRecoveryScans = 30;  // 6 s at 5 Hz
+TEST(ParticleFilter, RecoversFromAKidnappedStartWithInjection) {
+  ParticleFilterParams p;
+  p.inject = true;
+  ParticleFilter pf(p);
+  pf.set_map(room_map(room()));
+  const Pose2D t0 = truth_at(0.0);
+  pf.initialize_at({t0.x - 1.0 * std::sin(t0.theta), t0.y + 1.0 * std::cos(t0.theta), wrap_angle(t0.theta + kPi / 2)});
+  const RunStats s = run(pf, 120, 0, 31);
+  EXPECT_GE(s.first_good, 0) << "never recovered";
+  EXPECT_LE(s.first_good, kKidnapRecoveryScans);
+  EXPECT_FALSE(pf.quality().lost);
+}
+
+TEST(ParticleFilter, WithoutInjectionAKidnappedStartStaysLost) {
+  ParticleFilter pf;  // inject = false by default
+  pf.set_map(room_map(room()));
+  const Pose2D t0 = truth_at(0.0);
+  pf.initialize_at({t0.x - 1.0 * std::sin(t0.theta), t0.y + 1.0 * std::cos(t0.theta), wrap_angle(t0.theta + kPi / 2)});
+  const RunStats s = run(pf, 40, 0, 31);
+  EXPECT_LT(s.first_good, 0);
+  EXPECT_TRUE(pf.quality().lost);
+}
+
+TEST(ParticleFilter, GlobalInitializationFindsTheRobot) {
+  ParticleFilterParams p;
+  p.inject = true;
+  ParticleFilter pf(p);
+  pf.set_map(room_map(room()));
+  ASSERT_TRUE(pf.initialize_global());
+  EXPECT_EQ(static_cast<int>(pf.particles().size()), p.global_num_particles);
+  const RunStats s = run(pf, 60, 0, 41);
+  EXPECT_EQ(static_cast<int>(pf.particles().size()), p.num_particles);
+  EXPECT_GE(s.first_good, 0);
+  EXPECT_LE(s.first_good, 30);
+}
+
+TEST(ParticleFilter, StationaryRobotKeepsItsParticles) {
+  ParticleFilterParams p;
+  p.num_particles = 100;
+  ParticleFilter pf(p);
+  const auto boxes = room();
+  pf.set_map(room_map(boxes));
+  const Pose2D x{0.5, 1.5, 0.2};
+  pf.initialize_at(x);
+  std::mt19937 rng(1);
+  const auto at = [&](double) { return x; };
+  pf.update(simulate_scan(boxes, at, 0.0, {}, rng), {}, {});  // first scan: weighted
+  EXPECT_TRUE(pf.quality().updated);
+  const auto before = pf.particles();
+  for (int k = 1; k < 5; ++k) pf.update(simulate_scan(boxes, at, 0.2 * k, {}, rng), {}, {});
+  EXPECT_FALSE(pf.quality().updated);
+  for (std::size_t i = 0; i < before.size(); ++i) EXPECT_EQ(pf.particles()[i].pose.x, before[i].pose.x);
+}
+
+TEST(ParticleFilter, WithoutObstaclesTheCloudFollowsOdometry) {
+  // SLAM's first scan: the map is still empty, so particles only move with odometry.
+  ParticleFilterParams p;
+  p.num_particles = 50;
+  p.init_sigma_xy_m = 0.0;
+  p.init_sigma_theta_rad = 0.0;
+  ParticleFilter pf(p);
+  pf.update_map(OccupancyGrid::centered(10.0, 10.0, 0.05));
+  pf.initialize_at({});
+  LaserScan empty;
+  pf.update(empty, {}, {});
+  const Pose2D e = pf.update(empty, {0.1, 0, 0}, {0.2, 0, 0});
+  EXPECT_FALSE(pf.quality().updated);
+  EXPECT_NEAR(e.x, 0.2, 0.02);
+  for (const Particle& q : pf.particles()) EXPECT_NEAR(q.parent_pose.x, 0.0, 1e-12);
+}

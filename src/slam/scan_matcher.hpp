@@ -1,0 +1,99 @@
+#pragma once
+// Scan-to-map matching. A MatchGrid holds, over a local map, the distance in metres to the nearest
+// obstacle (slam/distance_field.hpp) and a likelihood exp(-d^2 / 2 sigma^2) (the likelihood field of
+// Probabilistic Robotics 6.4). ScanMatcher::match refines a pose guess in two stages:
+//  1. a correlative search (Olson, "Real-time correlative scan matching", ICRA 2009): every candidate
+//     of a window in x, y, theta at coarse steps is scored by the sum of the likelihoods at the scan's
+//     end points; the points are rotated once per theta (a precomputed table) and shifted by whole
+//     cells per x, y, so a candidate costs one table lookup per point and allocates nothing;
+//  2. a local refinement by Gauss-Newton on the distance field (bilinear interpolation, so the pose is
+//     continuous, not snapped to the search steps), minimising sum d(T p_i)^2 over points within
+//     refine_max_distance_m of an obstacle.
+// Plain library: values in, values out; scratch buffers are reused across calls.
+#include <vector>
+
+#include "common/pose.hpp"
+#include "slam/moving_laser_scan.hpp"
+#include "slam/occupancy_grid.hpp"
+
+namespace botlab {
+
+struct Point2f {
+  float x = 0, y = 0;
+};
+
+struct MatchGridParams {
+  double meters_per_cell = 0.05;
+  float sigma_m = 0.1;          // likelihood width: wider gives the coarse search a wider basin
+  float max_distance_m = 1.0;   // distances are clamped here (far points carry no information)
+  double margin_m = 1.0;        // grid border around the points (from_points)
+};
+
+class MatchGrid {
+ public:
+  MatchGrid() = default;
+  // A grid over the bounding box of `points` (+ margin) with each point's cell as an obstacle.
+  static MatchGrid from_points(const std::vector<Point2f>& points, const MatchGridParams& params = {});
+  // A grid over an occupancy grid's cells (log-odds > 0 are obstacles).
+  static MatchGrid from_grid(const OccupancyGrid& grid, const MatchGridParams& params = {});
+
+  const GridGeometry& geometry() const { return geo_; }
+  bool empty() const { return geo_.num_cells() == 0; }
+  float likelihood_at_index(std::size_t i) const { return like_[i]; }
+  float likelihood_or_zero(int x, int y) const { return geo_.contains(x, y) ? like_[geo_.index(x, y)] : 0.0f; }
+  // Bilinear distance (metres) and its gradient at a world point; max_distance outside the grid.
+  float distance(double wx, double wy, double* gx, double* gy) const;
+  float max_distance() const { return max_distance_; }
+
+ private:
+  void build(const OccupancyGrid& occ, const MatchGridParams& params);
+  GridGeometry geo_;
+  std::vector<float> dist_;
+  std::vector<float> like_;
+  float max_distance_ = 1.0f;
+};
+
+struct ScanMatchParams {
+  double window_xy_m = 0.3;               // search +- this in x and y around the guess
+  double window_theta_rad = 0.1396;       // +- 8 degrees
+  int xy_step_cells = 1;                  // search step in x, y (grid cells)
+  double theta_step_rad = 0.01745;        // 1 degree
+  bool refine = true;                     // Gauss-Newton after the search
+  int refine_iterations = 20;
+  double refine_max_distance_m = 0.3;     // points further from an obstacle are outliers in refinement
+  // Refinement may not move the pose further than this from the search's best (else it is rejected).
+  double refine_max_shift_m = 0.2;
+};
+
+struct ScanMatchResult {
+  Pose2D pose;
+  double score = 0;         // mean likelihood of the points at `pose`, in [0, 1]
+  double search_score = 0;  // the same at the search's best candidate
+  int points = 0;
+};
+
+// End points of the rays with a return within [min_range, max_range], in the scan's end-pose frame,
+// every `stride`-th ray. `out` is cleared first.
+void scan_end_points(const std::vector<ScanRay>& rays, float min_range_m, float max_range_m, int stride,
+                     std::vector<Point2f>* out);
+
+class ScanMatcher {
+ public:
+  explicit ScanMatcher(const ScanMatchParams& params = {}) : params_(params) {}
+  // Matches points (robot frame) against the grid starting from `guess` (grid frame).
+  ScanMatchResult match(const std::vector<Point2f>& points, const Pose2D& guess, const MatchGrid& grid);
+  // The mean likelihood of the points at a pose.
+  static double score_at(const std::vector<Point2f>& points, const Pose2D& pose, const MatchGrid& grid);
+  // Gauss-Newton refinement alone, from `start`.
+  Pose2D refine(const std::vector<Point2f>& points, const Pose2D& start, const MatchGrid& grid) const;
+
+  const ScanMatchParams& params() const { return params_; }
+  ScanMatchParams& mutable_params() { return params_; }
+
+ private:
+  ScanMatchParams params_;
+  std::vector<float> rotated_;   // scratch: per theta, the rotated points in grid-cell units
+  std::vector<int> cells_;       // scratch: per theta and point, the flat cell offset at the centre shift
+};
+
+}  // namespace botlab

@@ -1,0 +1,129 @@
+#include "slam/scan_matcher.hpp"
+
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+
+namespace botlab {
+namespace {
+
+// Axis-aligned wall segments of a synthetic room (8 m x 6 m) with a box and a partition. Coordinates lie
+// on 5 cm cell centres so the rasterised map has no half-cell bias.
+struct Seg {
+  double x0, y0, x1, y1;
+};
+const std::vector<Seg>& room() {
+  static const std::vector<Seg> s = {
+      {-4.025, -3.025, 4.025, -3.025}, {4.025, -3.025, 4.025, 3.025}, {4.025, 3.025, -4.025, 3.025},
+      {-4.025, 3.025, -4.025, -3.025},  // outer walls
+      {1.025, 1.025, 2.025, 1.025},     {2.025, 1.025, 2.025, 1.525}, {2.025, 1.525, 1.025, 1.525},
+      {1.025, 1.525, 1.025, 1.025},     // a box
+      {-2.025, -3.025, -2.025, 0.025},  // a partition
+  };
+  return s;
+}
+
+std::vector<Point2f> wall_points(double spacing) {
+  std::vector<Point2f> pts;
+  for (const auto& s : room()) {
+    const double len = std::hypot(s.x1 - s.x0, s.y1 - s.y0);
+    const int n = static_cast<int>(len / spacing);
+    for (int i = 0; i <= n; ++i) {
+      const double a = static_cast<double>(i) / n;
+      pts.push_back({static_cast<float>(s.x0 + a * (s.x1 - s.x0)), static_cast<float>(s.y0 + a * (s.y1 - s.y0))});
+    }
+  }
+  return pts;
+}
+
+// Ray cast against the segments: the end points of `beams` beams over 360 degrees, in the robot frame.
+std::vector<Point2f> simulate_scan(const Pose2D& pose, int beams, double noise, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> n(0.0, noise);
+  std::vector<Point2f> out;
+  for (int b = 0; b < beams; ++b) {
+    const double a = -kPi + 2 * kPi * b / beams;
+    const double dx = std::cos(pose.theta + a), dy = std::sin(pose.theta + a);
+    double best = 1e9;
+    for (const auto& s : room()) {
+      // Solve pose + t d = s0 + u (s1 - s0).
+      const double ex = s.x1 - s.x0, ey = s.y1 - s.y0;
+      const double den = dx * ey - dy * ex;
+      if (std::fabs(den) < 1e-12) continue;
+      const double qx = s.x0 - pose.x, qy = s.y0 - pose.y;
+      const double t = (qx * ey - qy * ex) / den, u = (qx * dy - qy * dx) / den;
+      if (t > 0 && u >= 0 && u <= 1) best = std::min(best, t);
+    }
+    if (best > 20) continue;
+    const double r = best + (noise > 0 ? n(rng) : 0.0);
+    out.push_back({static_cast<float>(r * std::cos(a)), static_cast<float>(r * std::sin(a))});
+  }
+  return out;
+}
+
+TEST(ScanMatcher, ConvergesFromOffsetGuess) {
+  const MatchGrid grid = MatchGrid::from_points(wall_points(0.01));
+  const Pose2D truth{0.5, -0.7, 0.3};
+  const auto scan = simulate_scan(truth, 180, 0.0, 1);
+  ScanMatcher m;
+  const Pose2D guess{truth.x + 0.2, truth.y + 0.15, truth.theta + deg2rad(5)};
+  EXPECT_LT(ScanMatcher::score_at(scan, guess, grid), 0.5);
+  const auto r = m.match(scan, guess, grid);
+  EXPECT_LT(distance(r.pose, truth), 0.01) << r.pose.x << " " << r.pose.y;
+  EXPECT_LT(std::fabs(rad2deg(angle_diff(r.pose.theta, truth.theta))), 0.5);
+  EXPECT_GT(r.score, 0.9);
+  EXPECT_GE(r.score, r.search_score - 1e-9);
+}
+
+TEST(ScanMatcher, ConvergesWithRangeNoiseFromSeveralPoses) {
+  const MatchGrid grid = MatchGrid::from_points(wall_points(0.01));
+  ScanMatcher m;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> ux(-3.0, 3.5), uy(-2.5, 2.5), ut(-kPi, kPi);
+  for (int k = 0; k < 8; ++k) {
+    const Pose2D truth{ux(rng), uy(rng), ut(rng)};
+    if (truth.x < -1.8 && truth.x > -2.3) continue;  // inside the partition
+    const auto scan = simulate_scan(truth, 180, 0.01, k);
+    const Pose2D guess{truth.x - 0.2, truth.y + 0.15, wrap_angle(truth.theta - deg2rad(5))};
+    const auto r = m.match(scan, guess, grid);
+    EXPECT_LT(distance(r.pose, truth), 0.01) << "case " << k;
+    EXPECT_LT(std::fabs(rad2deg(angle_diff(r.pose.theta, truth.theta))), 0.5) << "case " << k;
+  }
+}
+
+TEST(ScanMatcher, WrongMapScoresLow) {
+  const MatchGrid grid = MatchGrid::from_points(wall_points(0.01));
+  // A scan of a 1 m circle does not fit the room anywhere near the guess.
+  std::vector<Point2f> circle;
+  for (int i = 0; i < 90; ++i) circle.push_back({std::cos(i * 0.07f), std::sin(i * 0.07f)});
+  ScanMatcher m;
+  const auto r = m.match(circle, {0, 0, 0}, grid);
+  EXPECT_LT(r.score, 0.4);
+}
+
+TEST(ScanMatcher, EmptyInputsReturnGuess) {
+  ScanMatcher m;
+  const auto r = m.match({}, {1, 2, 0.5}, MatchGrid::from_points(wall_points(0.05)));
+  EXPECT_DOUBLE_EQ(r.pose.x, 1.0);
+  EXPECT_EQ(r.score, 0.0);
+  const auto r2 = m.match(wall_points(0.5), {1, 2, 0.5}, MatchGrid());
+  EXPECT_DOUBLE_EQ(r2.pose.y, 2.0);
+}
+
+TEST(ScanMatcher, EndPointsFromRays) {
+  std::vector<ScanRay> rays(4);
+  rays[0] = {0, 0, 1, 0, 2.0f};
+  rays[1] = {0.1f, 0, 0, 1, 1.0f};
+  rays[2] = {0, 0, 1, 0, 0.0f};   // no return
+  rays[3] = {0, 0, 1, 0, 30.0f};  // beyond max range
+  std::vector<Point2f> pts;
+  scan_end_points(rays, 0.1f, 20.0f, 1, &pts);
+  ASSERT_EQ(pts.size(), 2u);
+  EXPECT_FLOAT_EQ(pts[0].x, 2.0f);
+  EXPECT_FLOAT_EQ(pts[1].x, 0.1f);
+  EXPECT_FLOAT_EQ(pts[1].y, 1.0f);
+}
+
+}  // namespace
+}  // namespace botlab

@@ -1,0 +1,172 @@
+// slam_main: botlab's SLAM process. Modes:
+//   --mapping-only                  map from the poses on SLAM_POSE (or --pose-channel TRUE_POSE) and LIDAR
+//   --localization-only FILE.map    Monte Carlo localization in a fixed map (ODOMETRY + LIDAR)
+//   (no mode flag)                  full particle-filter SLAM from (0, 0, 0) (ODOMETRY + LIDAR)
+// Live on the LCM URL by default (lcm-logplayer can drive it), or offline with --log IN.log --out DIR.
+#include <cmath>
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+
+#include "common/channels.hpp"
+#include "common/lcm_url.hpp"
+#include "slam/lcm_slam_node.hpp"
+#include "slam/map_file.hpp"
+#include "slam/slam_offline.hpp"
+
+using namespace botlab;
+
+int main(int argc, char** argv) {
+  CLI::App app{"slam_main: occupancy-grid mapping, localization and SLAM on LCM or on a log file"};
+  SlamParams params;
+  SlamRunOptions opt;
+  bool mapping_only = false;
+  std::string localization_map, log_path, lcm_url;
+  double map_w = 10.0, map_h = 10.0, res = 0.05;
+  std::vector<double> origin;
+  double scan_period = -1.0;
+  ParticleFilterParams& pf = params.pf;
+  std::vector<double> initial;
+  bool no_progress = false;
+
+  app.add_flag("--mapping-only", mapping_only, "map with given poses (SLAM_POSE, or --pose-channel), no localization");
+  app.add_option("--localization-only", localization_map, "Monte Carlo localization in this fixed .map")
+      ->check(CLI::ExistingFile);
+  app.add_option("--log", log_path, "offline: read this LCM log as fast as possible instead of subscribing")
+      ->check(CLI::ExistingFile);
+  app.add_option("--out", opt.out_dir,
+                 "write map.map, map.png, map.pgm + map.yaml, slam.log and summary.json here (offline: required)");
+  app.add_option("--pose-channel", opt.pose_channel,
+                 "mapping-only: the pose input (default: the SLAM pose channel; TRUE_POSE = ground truth)");
+  app.add_option("--map-every", params.map_every_n_scans, "publish SLAM_MAP every N scans (0: only at the end)")
+      ->capture_default_str()->check(CLI::NonNegativeNumber);
+  app.add_option("--map-width", map_w, "map width, metres (the map is clipped, not grown)")->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app.add_option("--map-height", map_h, "map height, metres")->capture_default_str()->check(CLI::PositiveNumber);
+  app.add_option("--map-resolution", res, "metres per cell")->capture_default_str()->check(CLI::PositiveNumber);
+  app.add_option("--map-origin", origin, "world position of the map's lower-left corner (default: centred on 0, 0)")
+      ->expected(2);
+  app.add_option("--hit-odds", params.mapping.hit_odds, "log-odds added to a beam's end cell")->capture_default_str()
+      ->check(CLI::Range(0, 127));
+  app.add_option("--miss-odds", params.mapping.miss_odds, "log-odds taken from cells a beam passes")
+      ->capture_default_str()->check(CLI::Range(0, 127));
+  app.add_option("--max-range", params.mapping.max_range_m, "beams are used up to this range, metres")
+      ->capture_default_str()->check(CLI::PositiveNumber);
+  app.add_option("--ray-stride", params.mapping.ray_stride, "use every n-th beam")->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app.add_flag("--clear-no-return", params.mapping.clear_no_return,
+               "clear along max range for beams without a return (off: dropouts on walls would erase them)");
+  app.add_option("--hit-depth", params.mapping.hit_depth_m,
+                 "mark the hit this far behind the measured surface, metres")->capture_default_str();
+  app.add_option("--scan-period", scan_period,
+                 "seconds one revolution takes, to spread the times of scans stamped at once (-1: measured "
+                 "between scans, else 0.2; 0: instantaneous scans)")->capture_default_str();
+  app.add_option("--scan-start-offset", params.scan_import.start_offset_s,
+                 "where the revolution starts relative to the scan's utime, in periods")->capture_default_str();
+  app.add_option("--lidar-max-range", params.scan_import.max_range_m, "longer lidar ranges are no returns, metres")
+      ->capture_default_str();
+  const std::string mcl = "Localization and SLAM (particle filter)";
+  app.add_option("--num-particles", pf.num_particles, "particles")->capture_default_str()
+      ->check(CLI::PositiveNumber)->group(mcl);
+  app.add_option("--seed", pf.seed, "random seed (same seed + input = same output)")->capture_default_str()->group(mcl);
+  app.add_flag("--global", params.global_init, "localization: start with particles over the whole free space")
+      ->group(mcl);
+  app.add_flag("--inject,!--no-inject", pf.inject,
+               "augmented MCL: inject random particles when the fit drops (kidnapped robot); off in full SLAM")
+      ->group(mcl);
+  app.add_option("--initial-pose", initial, "x y theta: the start pose (default 0 0 0)")->expected(3)->group(mcl);
+  app.add_option("--alpha1", pf.action.alpha1, "action model: rotation noise from rotation")->capture_default_str()
+      ->group(mcl);
+  app.add_option("--alpha2", pf.action.alpha2, "action model: rotation noise from translation")
+      ->capture_default_str()->group(mcl);
+  app.add_option("--alpha3", pf.action.alpha3, "action model: translation noise from translation")
+      ->capture_default_str()->group(mcl);
+  app.add_option("--alpha4", pf.action.alpha4, "action model: translation noise from rotation")
+      ->capture_default_str()->group(mcl);
+  app.add_option("--z-hit", pf.sensor.z_hit, "sensor model: weight of the hit Gaussian")->capture_default_str()
+      ->group(mcl);
+  app.add_option("--z-rand", pf.sensor.z_rand, "sensor model: weight of random readings")->capture_default_str()
+      ->group(mcl);
+  app.add_option("--z-max", pf.sensor.z_max, "sensor model: weight of no-return readings")->capture_default_str()
+      ->group(mcl);
+  app.add_option("--sigma-hit", pf.sensor.sigma_hit_m, "sensor model: hit spread, metres")->capture_default_str()
+      ->check(CLI::PositiveNumber)->group(mcl);
+  app.add_option("--beam-stride", pf.sensor.beam_stride, "sensor model: score every n-th beam")
+      ->capture_default_str()->check(CLI::PositiveNumber)->group(mcl);
+  app.add_option("--likelihood-scale", pf.log_likelihood_scale, "temper the scan log-likelihood by this factor")
+      ->capture_default_str()->check(CLI::PositiveNumber)->group(mcl);
+  app.add_option("--resample-ess", pf.resample_ess_fraction, "resample when ESS < this share of the particles")
+      ->capture_default_str()->check(CLI::Range(0.0, 1.0))->group(mcl);
+  app.add_option("--slam-map-min-trans", params.slam_map_min_trans_m,
+                 "full SLAM: map a scan after this much motion since the last mapped one, metres")
+      ->capture_default_str()->check(CLI::NonNegativeNumber)->group(mcl);
+  app.add_option("--slam-map-min-rot", params.slam_map_min_rot_rad, "full SLAM: ... or this much rotation, rad")
+      ->capture_default_str()->check(CLI::NonNegativeNumber)->group(mcl);
+  app.add_flag("--refine,!--no-refine", params.slam_refine,
+               "full SLAM: refine the estimate by scan-to-map matching before mapping the scan")->group(mcl);
+  app.add_option("--match-min-score", params.slam_match_min_score, "full SLAM: accept matches scoring above this")
+      ->capture_default_str()->group(mcl);
+  app.add_option("--match-window", params.slam_match.window_xy_m, "full SLAM: match search window, +- metres")
+      ->capture_default_str()->group(mcl);
+  app.add_option("--match-window-theta", params.slam_match.window_theta_rad, "full SLAM: ... +- radians")
+      ->capture_default_str()->group(mcl);
+  app.add_option("--particles-every", params.particles_every_n_scans,
+                 "publish SLAM_PARTICLES every N scans (0: never)")->capture_default_str()
+      ->check(CLI::NonNegativeNumber)->group(mcl);
+  app.add_flag("--no-progress", no_progress, "no progress bar");
+  app.add_flag("--quiet,-q", opt.quiet, "no warnings or final line on stderr");
+  add_channel_flags(app, opt.channels);
+  add_lcm_url_flag(app, lcm_url);
+  CLI11_PARSE(app, argc, argv);
+  opt.progress = !no_progress;
+
+  if (mapping_only && !localization_map.empty()) {
+    std::cerr << "slam_main: --mapping-only and --localization-only exclude each other\n";
+    return 2;
+  }
+  params.mode = mapping_only ? SlamMode::kMappingOnly
+                             : (localization_map.empty() ? SlamMode::kFullSlam : SlamMode::kLocalizationOnly);
+  if (!initial.empty()) params.initial_pose = {initial[0], initial[1], initial[2]};
+  if (params.global_init && params.mode != SlamMode::kLocalizationOnly) {
+    std::cerr << "slam_main: --global needs --localization-only FILE.map\n";
+    return 2;
+  }
+  if (params.mode == SlamMode::kLocalizationOnly) {
+    try {
+      params.localization_map = load_map(localization_map);
+    } catch (const std::exception& e) {
+      std::cerr << "slam_main: " << e.what() << "\n";
+      return 2;
+    }
+  }
+
+  GridGeometry& g = params.map_geometry;
+  g.meters_per_cell = res;
+  g.width = static_cast<int>(std::lround(map_w / res));
+  g.height = static_cast<int>(std::lround(map_h / res));
+  if (g.width <= 0 || g.height <= 0 || g.width > 20000 || g.height > 20000) {
+    std::cerr << "slam_main: map of " << g.width << " x " << g.height << " cells is out of range\n";
+    return 2;
+  }
+  g.origin_x = origin.empty() ? -0.5 * g.width * res : origin[0];
+  g.origin_y = origin.empty() ? -0.5 * g.height * res : origin[1];
+  if (scan_period >= 0.0) {
+    params.measure_scan_period = false;
+    params.scan_import.scan_period_s = scan_period;
+  }
+
+  try {
+    if (!log_path.empty()) {
+      if (opt.out_dir.empty()) {
+        std::cerr << "slam_main: --log needs --out DIR\n";
+        return 2;
+      }
+      const OfflineResult r = run_slam_offline(log_path, opt, params);
+      return r.stats.scans_processed > 0 ? 0 : 1;  // nothing mapped: a wrong channel or not a log
+    }
+    return run_slam_live(resolve_lcm_url(lcm_url), opt, params);
+  } catch (const std::exception& e) {
+    std::cerr << "slam_main: " << e.what() << "\n";
+    return 1;
+  }
+}

@@ -1,0 +1,127 @@
+#include "slam/slam_offline.hpp"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <iostream>
+#include <stdexcept>
+#include <vector>
+
+#include "common/lcm_log.hpp"
+#include "common/time_utils.hpp"
+
+namespace botlab {
+namespace {
+
+// A one-line progress bar on stderr, redrawn when the percentage changes.
+class ProgressBar {
+ public:
+  explicit ProgressBar(bool enabled) : enabled_(enabled) {}
+  void update(double fraction, int64_t scans) {
+    if (!enabled_) return;
+    const int pct = static_cast<int>(fraction * 100.0);
+    if (pct == last_pct_) return;
+    last_pct_ = pct;
+    constexpr int kWidth = 40;
+    const int fill = pct * kWidth / 100;
+    std::fprintf(stderr, "\r[%.*s%*s] %3d%%  %lld scans", fill, "========================================",
+                 kWidth - fill, "", pct, static_cast<long long>(scans));
+    std::fflush(stderr);
+  }
+  void done() {
+    if (enabled_ && last_pct_ >= 0) std::fprintf(stderr, "\n");
+  }
+
+ private:
+  bool enabled_;
+  int last_pct_ = -1;
+};
+
+}  // namespace
+
+OfflineResult run_slam_offline(const std::string& log_path, const SlamRunOptions& opt, SlamParams params) {
+  configure_pose_echo(opt, &params);
+  LogReader reader(log_path);
+  if (opt.quiet) reader.set_warning_sink([](const std::string&) {});
+  std::unique_ptr<LogWriter> log;
+  if (!opt.out_dir.empty()) log = open_slam_log(opt.out_dir);
+  SlamSystem system(params, recording_outputs(opt, log.get()));
+
+  // Time spent inside the SLAM system (mapping), apart from reading the log.
+  double processing_s = 0.0;
+  auto timed = [&processing_s](auto&& f) {
+    const double t0 = monotonic_seconds();
+    f();
+    processing_s += monotonic_seconds() - t0;
+  };
+  const std::string pose_channel = opt.input_pose_channel();
+  reader.on<lidar_t>(opt.channels.lidar, [&](const lidar_t& m, int64_t t) { timed([&] { system.on_lidar(m, t); }); });
+  // Ground truth for the error statistics of localization and SLAM (not part of the processing time).
+  std::vector<TimedPose> truth;
+  const bool estimating = params.mode != SlamMode::kMappingOnly;
+  reader.on<pose_xyt_t>(pose_channel, [&](const pose_xyt_t& m, int64_t t) {
+    if (estimating && pose_channel == opt.channels.true_pose) truth.push_back(timed_pose_from_msg(m));
+    timed([&] { system.on_pose(m, t); });
+  });
+  if (estimating && pose_channel != opt.channels.true_pose)
+    reader.on<pose_xyt_t>(opt.channels.true_pose,
+                          [&](const pose_xyt_t& m, int64_t) { truth.push_back(timed_pose_from_msg(m)); });
+  if (opt.channels.odometry != pose_channel)
+    reader.on<odometry_t>(opt.channels.odometry,
+                          [&](const odometry_t& m, int64_t t) { timed([&] { system.on_odometry(m, t); }); });
+
+  ProgressBar bar(opt.progress && !opt.quiet && isatty(STDERR_FILENO));
+  const double wall0 = monotonic_seconds();
+  int64_t events = 0;
+  while (reader.step()) {
+    if ((++events & 63) == 0) bar.update(reader.progress(), system.stats().scans_processed);
+  }
+  timed([&] { system.finish(reader.stats().last_utime); });
+  bar.update(1.0, system.stats().scans_processed);
+  bar.done();
+  const double wall_s = monotonic_seconds() - wall0;
+
+  const LogReadStats& rs = reader.stats();
+  if (estimating && system.stats().odometry_received == 0)
+    throw std::runtime_error(log_path + ": no " + opt.channels.odometry + " message: " +
+                             slam_mode_name(params.mode) + " needs odometry for its action model (" +
+                             std::to_string(system.stats().scans_received) +
+                             " lidar scans read; use --odometry-channel if it has another name)");
+  const double duration_s = static_cast<double>(rs.last_utime - rs.first_utime) * 1e-6;
+  OfflineResult r;
+  r.stats = system.stats();
+  r.summary = slam_summary(system);
+  r.summary["input"] = log_path;
+  r.summary["pose_channel"] = pose_channel;
+  r.summary["log_duration_s"] = duration_s;
+  r.summary["log_truncated"] = rs.truncated;
+  r.summary["processing_s"] = processing_s;
+  r.summary["wall_s"] = wall_s;
+  r.summary["ms_per_scan"] = r.stats.scans_processed > 0 ? 1e3 * processing_s / r.stats.scans_processed : 0.0;
+  r.summary["real_time_factor"] = wall_s > 0 ? duration_s / wall_s : 0.0;
+  r.summary["real_time_factor_processing"] = processing_s > 0 ? duration_s / processing_s : 0.0;
+  add_trajectory_results(opt.out_dir, system, truth, &r.summary);
+  if (!opt.out_dir.empty()) {
+    log.reset();  // close slam.log before the summary says it is complete
+    write_slam_outputs(opt.out_dir, system, r.summary);
+  }
+  r.map = system.map();
+  if (!opt.quiet) {
+    std::fprintf(stderr, "slam_main: %lld scans in %.3f s (log %.1f s, real-time factor %.0f, %.3f ms/scan)%s%s\n",
+                 static_cast<long long>(r.stats.scans_processed), wall_s, duration_s,
+                 r.summary["real_time_factor"].get<double>(), r.summary["ms_per_scan"].get<double>(),
+                 opt.out_dir.empty() ? "" : " -> ", opt.out_dir.c_str());
+    if (r.stats.scans_processed == 0)
+      std::fprintf(stderr, "slam_main: warning: no scan was mapped (channels %s + %s in %s?)\n",
+                   opt.channels.lidar.c_str(), estimating ? opt.channels.odometry.c_str() : pose_channel.c_str(),
+                   log_path.c_str());
+    if (r.summary.contains("error") && !r.summary["error"].is_null())
+      std::fprintf(stderr, "slam_main: error vs %s: mean %.2f cm, RMSE %.2f cm, max %.2f cm, heading mean %.2f deg\n",
+                   opt.channels.true_pose.c_str(), 100 * r.summary["error"]["mean_m"].get<double>(),
+                   100 * r.summary["error"]["rmse_m"].get<double>(), 100 * r.summary["error"]["max_m"].get<double>(),
+                   r.summary["error"]["mean_heading_deg"].get<double>());
+  }
+  return r;
+}
+
+}  // namespace botlab

@@ -1,0 +1,48 @@
+#pragma once
+// What a slam_main run writes to its --out directory (both the offline and the live adapter):
+// map.map, map.png, map.pgm + map.yaml (ROS map_server), summary.json; slam.log is recorded while it
+// runs (an LCM log of everything published, stamped with the input's event times).
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "common/channels.hpp"
+#include "common/lcm_log.hpp"
+#include "slam/slam_system.hpp"
+
+namespace botlab {
+
+// The options the two adapters share.
+struct SlamRunOptions {
+  ChannelNames channels;
+  std::string pose_channel;  // mapping-only pose input; empty = channels.slam_pose
+  std::string out_dir;       // empty: write nothing
+  bool progress = true;      // a progress bar on stderr when it is a terminal (offline)
+  bool quiet = false;        // no warnings or final line on stderr
+  const std::string& input_pose_channel() const { return pose_channel.empty() ? channels.slam_pose : pose_channel; }
+};
+
+// Creates the directory (throws std::runtime_error naming it on failure) and opens DIR/slam.log.
+std::unique_ptr<LogWriter> open_slam_log(const std::string& out_dir);
+
+// Outputs that record to `log` (may be null) and then call `also` (may be empty), on the configured channels.
+SlamOutputs recording_outputs(const SlamRunOptions& opt, LogWriter* log, SlamOutputs also = {});
+
+// The parameters and counters of a run as JSON (the caller adds timing and input fields).
+nlohmann::json slam_summary(const SlamSystem& system);
+
+// Writes map.map, map.png, map.pgm, map.yaml and summary.json into out_dir.
+void write_slam_outputs(const std::string& out_dir, const SlamSystem& system, const nlohmann::json& summary);
+
+// Localization and full SLAM: the pose error of the trajectory (system.trajectory(), poses at the scans'
+// end times) against `truth` (TRUE_POSE; may be empty) as summary["error"] (slam/trajectory_metrics.hpp),
+// the filter's quality as summary["filter"]; with an out_dir also DIR/trajectory.tum and DIR/truth.tum.
+void add_trajectory_results(const std::string& out_dir, const SlamSystem& system, const std::vector<TimedPose>& truth,
+                            nlohmann::json* summary);
+
+// Mapping-only must not echo its own pose input onto SLAM_POSE (a live loop would feed on itself).
+void configure_pose_echo(const SlamRunOptions& opt, SlamParams* params);
+
+}  // namespace botlab

@@ -1,0 +1,288 @@
+#include "slam/slam_system.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "slam/occupancy_grid_msg.hpp"
+
+namespace botlab {
+
+const char* slam_mode_name(SlamMode mode) {
+  switch (mode) {
+    case SlamMode::kMappingOnly: return "mapping-only";
+    case SlamMode::kLocalizationOnly: return "localization-only";
+    case SlamMode::kFullSlam: return "full SLAM";
+  }
+  return "?";
+}
+
+namespace {
+PoseBufferParams pose_buffer_params(const SlamParams& p) {
+  PoseBufferParams b;
+  b.capacity = p.pose_buffer_capacity;
+  b.max_extrapolation_us = p.pose_tolerance_us;
+  return b;
+}
+}  // namespace
+
+SlamSystem::SlamSystem(const SlamParams& params, SlamOutputs outputs)
+    : params_(params),
+      out_(std::move(outputs)),
+      mapper_(params.mapping),
+      poses_(pose_buffer_params(params)),
+      odometry_(pose_buffer_params(params)),
+      filter_(params.pf),
+      matcher_(params.slam_match) {
+  if (params_.mode == SlamMode::kLocalizationOnly) {
+    if (params_.localization_map.geometry().num_cells() == 0)
+      throw std::invalid_argument("localization-only needs a map (localization_map is empty)");
+    params_.map_geometry = params_.localization_map.geometry();
+  }
+  if (params_.pf.num_particles <= 0)
+    throw std::invalid_argument("the particle count must be positive (got " + std::to_string(params_.pf.num_particles) + ")");
+  const GridGeometry& g = params_.map_geometry;
+  if (g.width <= 0 || g.height <= 0 || !(g.meters_per_cell > 0.0))
+    throw std::invalid_argument("map size must be positive (width " + std::to_string(g.width) + ", height " +
+                                std::to_string(g.height) + ", cell " + std::to_string(g.meters_per_cell) + " m)");
+  if (params_.mapping.hit_odds < 0 || params_.mapping.miss_odds < 0 || params_.mapping.hit_odds > 127 ||
+      params_.mapping.miss_odds > 127)
+    throw std::invalid_argument("hit and miss odds must lie in [0, 127]");
+  if (!(params_.mapping.max_range_m > 0.0f)) throw std::invalid_argument("max range must be positive");
+  map_ = OccupancyGrid(g);
+  if (params_.mode == SlamMode::kLocalizationOnly) {
+    map_ = params_.localization_map;
+    params_.localization_map = OccupancyGrid();  // one copy is enough
+    filter_.set_map(map_);
+    if (!filter_.sensor_model().map_has_obstacles())
+      throw std::invalid_argument("the localization map has no occupied cell to localize against");
+    if (params_.global_init) {
+      if (!filter_.initialize_global()) throw std::invalid_argument("the localization map has no free cell");
+    } else {
+      filter_.initialize_at(params_.initial_pose);
+    }
+    map_dirty_ = true;  // the fixed map is published once (at the first scan, or at finish)
+  } else if (params_.mode == SlamMode::kFullSlam) {
+    // The first pose defines the map frame: every particle starts exactly there.
+    filter_.initialize_at(params_.initial_pose);
+    for (std::size_t i = 0; i < filter_.particles().size(); ++i) filter_.set_particle_pose(i, params_.initial_pose);
+  }
+}
+
+void SlamSystem::warn_once(const std::string& key, const std::string& text) {
+  if (std::find(warned_.begin(), warned_.end(), key) != warned_.end()) return;
+  warned_.push_back(key);
+  if (out_.warning) out_.warning(text);
+}
+
+void SlamSystem::on_lidar(const lidar_t& msg, int64_t event_utime) {
+  ++stats_.scans_received;
+  ScanImportParams ip = params_.scan_import;
+  if (params_.measure_scan_period && have_scan_) {
+    const double dt = static_cast<double>(msg.utime - last_scan_msg_utime_) * 1e-6;
+    if (dt >= params_.min_measured_period_s && dt <= params_.max_measured_period_s) ip.scan_period_s = dt;
+  }
+  last_scan_msg_utime_ = msg.utime;
+  have_scan_ = true;
+  LaserScan scan;
+  std::string error;
+  if (!scan_from_msg(msg, ip, &scan, &error)) {
+    ++stats_.scans_rejected;
+    warn_once("bad-scan", "lidar scan at utime " + std::to_string(msg.utime) + " skipped: " + error +
+                              " (further bad scans are counted in the summary)");
+    return;
+  }
+  stats_.last_scan_period_s = ip.scan_period_s;
+  pending_.push_back(std::move(scan));
+  while (pending_.size() > params_.max_pending_scans) {
+    pending_.pop_front();
+    ++stats_.scans_overflowed;
+    warn_once("overflow", "scans are arriving without poses to place them; the oldest are dropped");
+  }
+  process_ready(event_utime, false);
+}
+
+void SlamSystem::on_pose(const pose_xyt_t& msg, int64_t event_utime) {
+  ++stats_.poses_received;
+  if (params_.mode != SlamMode::kMappingOnly) return;  // the estimators make their own poses
+  if (!poses_.add(timed_pose_from_msg(msg))) {
+    ++stats_.poses_out_of_order;
+    return;
+  }
+  process_ready(event_utime, false);
+}
+
+void SlamSystem::on_odometry(const odometry_t& msg, int64_t /*event_utime*/) {
+  ++stats_.odometry_received;
+  odometry_.add(timed_pose_from_msg(msg));
+}
+
+void SlamSystem::finish(int64_t event_utime) {
+  process_ready(event_utime, true);
+  if (map_dirty_) publish_map(last_map_utime_, event_utime);
+}
+
+void SlamSystem::process_ready(int64_t event_utime, bool at_end) {
+  // Mapping-only places scans by the pose input; localization and SLAM by odometry (the action model).
+  const bool by_odometry = params_.mode != SlamMode::kMappingOnly;
+  const PoseBuffer& poses = by_odometry ? odometry_ : poses_;
+  while (!pending_.empty()) {
+    const LaserScan& s = pending_.front();
+    if (poses.empty() && !at_end) return;
+    // Wait until the pose stream has passed the end of the scan (the end pose is interpolated, not guessed).
+    if (!at_end && poses.back().utime < s.end_utime()) return;
+    const auto start = poses.at(s.start_utime());
+    const auto end = poses.at(s.end_utime());
+    if (start && end) {
+      process_scan(s, *start, *end, event_utime);
+    } else {
+      ++stats_.scans_without_pose;
+      warn_once("no-pose", "a scan at utime " + std::to_string(s.utime) + " has no " +
+                               (by_odometry ? "odometry" : "pose") +
+                               " within the tolerance of its time; such scans are dropped "
+                               "(does the " + (by_odometry ? "odometry" : "pose") +
+                               " channel carry poses on the lidar's clock?)");
+    }
+    pending_.pop_front();
+  }
+}
+
+void SlamSystem::map_scan(const LaserScan& scan, const Pose2D& start, const Pose2D& end) {
+  const MappingStats ms = mapper_.update(scan, start, end, &map_);
+  stats_.hits_outside_map += ms.hits_outside;
+  stats_.beams_from_outside += ms.origins_outside;
+  if (ms.hits_outside > 0)
+    warn_once("clip", "beam end points fall outside the map, which is clipped (not grown); use a larger map "
+                      "size to keep them (the count is in the summary)");
+  map_dirty_ = true;
+  filter_map_stale_ = true;
+  match_grid_stale_ = true;
+  last_mapped_pose_ = end;
+  have_mapped_ = true;
+  ++stats_.scans_mapped;
+}
+
+Pose2D SlamSystem::localize(const LaserScan& scan, const Pose2D& odom_start, const Pose2D& odom_end, bool* map_it) {
+  const bool slam = params_.mode == SlamMode::kFullSlam;
+  *map_it = false;
+  if (slam && !have_mapped_) {
+    // The first scan makes the map from the initial pose; its odometry is the filter's reference.
+    filter_.predict(odom_end);
+    *map_it = true;
+    return params_.initial_pose;
+  }
+  if (slam && filter_map_stale_) {
+    // Only the likelihood table near changed obstacle cells is recomputed (cheap per scan).
+    if (filter_has_map_) filter_.update_map(map_); else filter_.set_map(map_);
+    filter_has_map_ = true;
+    filter_map_stale_ = false;
+  }
+  Pose2D est;
+  if (slam && params_.slam_refine) {
+    // update() split open: predict, weight, refine the estimate on the map, resample.
+    const bool moved = filter_.predict(odom_end);
+    if (!moved && weighted_once_ && params_.pf.skip_update_when_stationary) return filter_.estimate();
+    filter_.weight(scan, odom_start, odom_end);
+    weighted_once_ = true;
+    est = refine_on_map(scan, odom_start, odom_end, filter_.estimate());
+    filter_.resample_if_needed();
+  } else {
+    est = filter_.update(scan, odom_start, odom_end);
+  }
+  const FilterQuality& q = filter_.quality();
+  if (q.updated) {
+    if (stats_.filter_updates == 0 || q.effective_sample_size < stats_.min_effective_sample_size)
+      stats_.min_effective_sample_size = q.effective_sample_size;
+    ++stats_.filter_updates;
+    stats_.sum_log_likelihood_per_beam += q.best_log_likelihood_per_beam;
+    stats_.resamples += q.resampled ? 1 : 0;
+    stats_.injected += q.injected;
+    if (q.lost) {
+      ++stats_.scans_lost;
+      warn_once("lost", "the scan at utime " + std::to_string(scan.utime) +
+                            " fits the map poorly (best mean log-likelihood per beam " +
+                            std::to_string(q.best_log_likelihood_per_beam) +
+                            "): localization may be lost (the count is in the summary)");
+    }
+  }
+  if (slam) {
+    const Pose2D d = relative(last_mapped_pose_, est);
+    *map_it = std::hypot(d.x, d.y) >= params_.slam_map_min_trans_m ||
+              std::fabs(d.theta) >= params_.slam_map_min_rot_rad;
+  }
+  return est;
+}
+
+Pose2D SlamSystem::refine_on_map(const LaserScan& scan, const Pose2D& odom_start, const Pose2D& odom_end,
+                                 const Pose2D& estimate) {
+  build_moving_scan(scan, odom_start, odom_end, MovingScanParams{params_.slam_match_beam_stride}, &rays_);
+  scan_end_points(rays_, static_cast<float>(params_.scan_import.min_range_m),
+                  static_cast<float>(params_.pf.sensor.max_range_m), 1, &points_);
+  if (static_cast<int>(points_.size()) < params_.slam_match_min_points) return estimate;
+  if (match_grid_stale_) {
+    MatchGridParams gp;
+    gp.meters_per_cell = map_.geometry().meters_per_cell;
+    match_grid_ = MatchGrid::from_grid(map_, gp);
+    match_grid_stale_ = false;
+  }
+  const ScanMatchResult m = matcher_.match(points_, estimate, match_grid_);
+  if (m.score < params_.slam_match_min_score) {
+    ++stats_.matches_rejected;
+    return estimate;
+  }
+  ++stats_.matches_accepted;
+  const Particle& best = filter_.best_particle();
+  filter_.set_particle_pose(static_cast<std::size_t>(&best - filter_.particles().data()), m.pose);
+  return m.pose;
+}
+
+void SlamSystem::process_scan(const LaserScan& scan, const Pose2D& start, const Pose2D& end, int64_t event_utime) {
+  // Mapping-only: start and end are the given poses. Localization and full SLAM: they are odometry,
+  // and the estimate replaces the end pose; the start pose keeps odometry's motion within the scan
+  // (the moving laser scan), applied to the estimate.
+  Pose2D s_pose = start, e_pose = end;
+  bool map_it = true;
+  const bool estimated = params_.mode != SlamMode::kMappingOnly;
+  if (estimated) {
+    e_pose = localize(scan, start, end, &map_it);
+    s_pose = compose(e_pose, relative(end, start));
+    trajectory_.push_back({scan.end_utime(), e_pose});
+  }
+  if (map_it) map_scan(scan, s_pose, e_pose);
+  if (stats_.scans_processed == 0) stats_.first_scan_utime = scan.utime;
+  stats_.last_scan_utime = scan.utime;
+  ++stats_.scans_processed;
+  if (map_dirty_) last_map_utime_ = scan.utime;
+  if (params_.publish_pose && out_.pose) out_.pose(pose_to_msg({scan.utime, e_pose}), event_utime);
+  if (estimated && params_.particles_every_n_scans > 0 &&
+      stats_.scans_processed % params_.particles_every_n_scans == 0)
+    publish_particles(scan.utime, event_utime);
+  const bool fixed_map = params_.mode == SlamMode::kLocalizationOnly;
+  if (map_dirty_ && (fixed_map || (params_.map_every_n_scans > 0 &&
+                                   stats_.scans_processed % params_.map_every_n_scans == 0)))
+    publish_map(scan.utime, event_utime);
+}
+
+void SlamSystem::publish_particles(int64_t utime, int64_t event_utime) {
+  ++stats_.particles_published;
+  if (!out_.particles) return;
+  particles_t msg;
+  msg.utime = utime;
+  const auto& ps = filter_.particles();
+  msg.num_particles = static_cast<int32_t>(ps.size());
+  msg.particles.resize(ps.size());
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    msg.particles[i].pose = pose_to_msg({utime, ps[i].pose});
+    msg.particles[i].parent_pose = pose_to_msg({utime, ps[i].parent_pose});
+    msg.particles[i].weight = ps[i].weight;
+  }
+  out_.particles(msg, event_utime);
+}
+
+void SlamSystem::publish_map(int64_t utime, int64_t event_utime) {
+  map_dirty_ = false;
+  ++stats_.maps_published;
+  if (out_.map) out_.map(grid_to_msg(map_, utime), event_utime);
+}
+
+}  // namespace botlab

@@ -1,0 +1,180 @@
+#pragma once
+// The SLAM orchestration: one object that takes the input messages (LIDAR, the pose channel,
+// ODOMETRY), decides when a scan can be processed, runs the estimator of its mode and emits the
+// outputs (SLAM_POSE with the scan's utime, SLAM_MAP, SLAM_PARTICLES). It never touches an LCM
+// connection, a file or a clock: the offline adapter (slam_offline.hpp) feeds it from a log file, the
+// live adapter (lcm_slam_node.hpp) from LCM subscriptions, so both run exactly the same code.
+// Every input carries `event_utime`, the log (or receive) time of the message; every output is
+// emitted with the event time of the input that triggered it, so a recorded output log lines up with
+// the input log.
+//
+// Modes:
+//  - mapping-only (botlab's --mapping-only): the poses come from a pose channel (SLAM_POSE or
+//    TRUE_POSE) and only the map is estimated;
+//  - localization-only: Monte Carlo localization (slam/particle_filter.hpp) on a fixed map, driven by
+//    ODOMETRY (the action model) and LIDAR (the sensor model);
+//  - full SLAM: the same filter on the map being built. The robot starts at initial_pose; the first
+//    scan makes the initial map; every later scan is localized on the current map first and then
+//    added to it from the estimate (the start pose of its moving-scan correction carried over from
+//    the odometry), once the robot has moved far enough since the last mapped scan.
+// In localization and full SLAM a scan is processed once ODOMETRY has passed its end time.
+#include <cstdint>
+#include <deque>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <lcmtypes/lidar_t.hpp>
+#include <lcmtypes/occupancy_grid_t.hpp>
+#include <lcmtypes/odometry_t.hpp>
+#include <lcmtypes/particles_t.hpp>
+#include <lcmtypes/pose_xyt_t.hpp>
+
+#include "common/lcm_convert.hpp"
+#include "common/pose_buffer.hpp"
+#include "slam/mapping.hpp"
+#include "slam/occupancy_grid.hpp"
+#include "slam/particle_filter.hpp"
+#include "slam/scan_matcher.hpp"
+
+namespace botlab {
+
+enum class SlamMode { kMappingOnly, kLocalizationOnly, kFullSlam };
+const char* slam_mode_name(SlamMode mode);
+
+struct SlamParams {
+  SlamMode mode = SlamMode::kMappingOnly;
+  MappingParams mapping;
+  ScanImportParams scan_import;
+  // Scans stamped at once get their beam times spread over the measured interval between consecutive
+  // scans (real robots differ: 5 Hz, 13 Hz) when it lies in [min, max]; otherwise over
+  // scan_import.scan_period_s. False: always scan_import.scan_period_s.
+  bool measure_scan_period = true;
+  double min_measured_period_s = 0.02;
+  double max_measured_period_s = 0.5;
+  // The map: botlab's 10 m x 10 m centred on the start, 5 cm cells. It is clipped, not grown (beams
+  // leaving it are counted in SlamStats and reported once).
+  GridGeometry map_geometry{-5.0, -5.0, 0.05, 200, 200};
+  int map_every_n_scans = 1;  // publish SLAM_MAP after every n-th scan (0: only at finish())
+  bool publish_pose = true;   // emit the pose used for each scan (off when it would echo its own input)
+  // A scan is processed once the pose buffer reaches its end time. At its start, and at finish() for
+  // the last scans, poses within this margin are extrapolated (clamped); beyond it the scan is dropped.
+  int64_t pose_tolerance_us = 250000;
+  std::size_t max_pending_scans = 100;  // scans waiting for poses beyond this are dropped, oldest first
+  std::size_t pose_buffer_capacity = 20000;
+
+  // Localization and full SLAM: the particle filter and where it starts.
+  ParticleFilterParams pf;
+  Pose2D initial_pose;       // full SLAM and localization (unless global_init)
+  bool global_init = false;  // localization: particles over the map's free space (--global)
+  // Localization-only: the fixed map (its geometry replaces map_geometry).
+  OccupancyGrid localization_map;
+  // Full SLAM: a scan is added to the map only when the estimate moved this far since the last mapped
+  // scan (either threshold). Mapping a stationary robot's scans again adds no information but lets
+  // one scan's errors saturate the cells.
+  double slam_map_min_trans_m = 0.02;
+  double slam_map_min_rot_rad = 0.02;
+  int particles_every_n_scans = 1;  // publish SLAM_PARTICLES after every n-th scan (0: never)
+  // Full SLAM: scan-to-map refinement of the estimate (slam/scan_matcher.hpp: correlative search, then
+  // Gauss-Newton) before the scan is mapped; the refined pose replaces the best particle's. The filter
+  // alone keeps a few-cm scatter per scan that the map then accumulates; the match removes most of it.
+  bool slam_refine = true;
+  ScanMatchParams slam_match;
+  double slam_match_min_score = 0.3;   // below: the match is not trusted, the filter's estimate is kept
+  int slam_match_beam_stride = 1;
+  int slam_match_min_points = 20;
+};
+
+struct SlamStats {
+  int64_t scans_received = 0;
+  int64_t scans_processed = 0;
+  int64_t scans_rejected = 0;       // unusable lidar_t (see scan_from_msg)
+  int64_t scans_without_pose = 0;   // dropped: no pose around their time
+  int64_t scans_overflowed = 0;     // dropped: too many pending scans
+  int64_t poses_received = 0;
+  int64_t poses_out_of_order = 0;   // not after the newest pose: ignored
+  int64_t odometry_received = 0;
+  int64_t maps_published = 0;
+  int64_t hits_outside_map = 0;     // end points clipped at the map edge
+  int64_t beams_from_outside = 0;   // beams whose origin was outside the map
+  int64_t first_scan_utime = 0, last_scan_utime = 0;
+  double last_scan_period_s = 0.0;  // the period used to spread the last scan's beam times
+  // Localization and full SLAM.
+  int64_t filter_updates = 0;       // scans the filter weighted (not skipped as stationary)
+  int64_t scans_lost = 0;           // scans after which quality().lost was set
+  int64_t scans_mapped = 0;         // full SLAM: scans added to the map
+  int64_t particles_published = 0;
+  int64_t matches_accepted = 0, matches_rejected = 0;  // full SLAM scan-to-map refinement
+  int64_t resamples = 0, injected = 0;
+  double sum_log_likelihood_per_beam = 0;  // over filter updates (mean = sum / filter_updates)
+  double min_effective_sample_size = 0;
+};
+
+// Where the outputs go (the adapters set them; unset = dropped).
+struct SlamOutputs {
+  std::function<void(const pose_xyt_t&, int64_t event_utime)> pose;
+  std::function<void(const occupancy_grid_t&, int64_t event_utime)> map;
+  std::function<void(const particles_t&, int64_t event_utime)> particles;
+  std::function<void(const std::string&)> warning;  // each kind of problem is reported once
+};
+
+class SlamSystem {
+ public:
+  // Throws std::invalid_argument for a mode not implemented yet or bad parameters.
+  SlamSystem(const SlamParams& params, SlamOutputs outputs);
+
+  void on_lidar(const lidar_t& msg, int64_t event_utime);
+  // The pose input of mapping-only mode (SLAM_POSE, or TRUE_POSE with --pose-channel).
+  void on_pose(const pose_xyt_t& msg, int64_t event_utime);
+  void on_odometry(const odometry_t& msg, int64_t event_utime);
+  // End of input: processes the scans still waiting (extrapolating poses within the tolerance) and
+  // publishes the final map.
+  void finish(int64_t event_utime);
+
+  const OccupancyGrid& map() const { return map_; }
+  const SlamStats& stats() const { return stats_; }
+  const SlamParams& params() const { return params_; }
+  // Every pose used for a processed scan, stamped with the scan's END time (the time it is valid at;
+  // SLAM_POSE carries the scan's utime). Empty in mapping-only.
+  const std::vector<TimedPose>& trajectory() const { return trajectory_; }
+  const ParticleFilter& filter() const { return filter_; }
+
+ private:
+  void process_ready(int64_t event_utime, bool at_end);
+  void process_scan(const LaserScan& scan, const Pose2D& start, const Pose2D& end, int64_t event_utime);
+  // Localization / full SLAM: the estimate at the scan's end from the odometry at its start and end.
+  Pose2D localize(const LaserScan& scan, const Pose2D& odom_start, const Pose2D& odom_end, bool* map_it);
+  void map_scan(const LaserScan& scan, const Pose2D& start, const Pose2D& end);
+  Pose2D refine_on_map(const LaserScan& scan, const Pose2D& odom_start, const Pose2D& odom_end, const Pose2D& estimate);
+  void publish_particles(int64_t utime, int64_t event_utime);
+  void publish_map(int64_t utime, int64_t event_utime);
+  void warn_once(const std::string& key, const std::string& text);
+
+  SlamParams params_;
+  SlamOutputs out_;
+  Mapper mapper_;
+  OccupancyGrid map_;
+  PoseBuffer poses_;      // the pose input (mapping-only)
+  PoseBuffer odometry_;   // for the action model of localization and full SLAM
+  ParticleFilter filter_;
+  std::vector<TimedPose> trajectory_;
+  Pose2D last_mapped_pose_;
+  bool have_mapped_ = false;
+  bool filter_has_map_ = false;    // full SLAM: the filter's sensor model has seen a map
+  bool filter_map_stale_ = false;  // full SLAM: the map changed since the filter last saw it
+  bool weighted_once_ = false;     // full SLAM: the filter has weighted a scan
+  ScanMatcher matcher_;
+  MatchGrid match_grid_;           // full SLAM: the map as a likelihood / distance field for matching
+  bool match_grid_stale_ = true;
+  std::vector<ScanRay> rays_;
+  std::vector<Point2f> points_;
+  std::deque<LaserScan> pending_;
+  int64_t last_scan_msg_utime_ = 0;
+  bool have_scan_ = false;
+  int64_t last_map_utime_ = 0;
+  bool map_dirty_ = false;
+  std::vector<std::string> warned_;
+  SlamStats stats_;
+};
+
+}  // namespace botlab

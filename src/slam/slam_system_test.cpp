@@ -1,0 +1,145 @@
+#include <gtest/gtest.h>
+
+#include "slam/slam_system.hpp"
+
+using namespace botlab;
+
+namespace {
+// A scan of n beams all at range r, times spanning [t, t + span].
+lidar_t scan_msg(int64_t t, int64_t span, int n = 8, float r = 1.0f) {
+  lidar_t m;
+  m.utime = t;
+  m.num_ranges = n;
+  for (int i = 0; i < n; ++i) {
+    m.ranges.push_back(r);
+    m.thetas.push_back(static_cast<float>(2 * kPi * i / n));
+    m.times.push_back(t + span * i / (n - 1));
+    m.intensities.push_back(0);
+  }
+  return m;
+}
+pose_xyt_t pose_msg(int64_t t, float x = 0, float y = 0, float th = 0) {
+  pose_xyt_t p;
+  p.utime = t;
+  p.x = x;
+  p.y = y;
+  p.theta = th;
+  return p;
+}
+struct Recorder {
+  std::vector<std::pair<pose_xyt_t, int64_t>> poses;
+  std::vector<std::pair<occupancy_grid_t, int64_t>> maps;
+  std::vector<std::string> warnings;
+  SlamOutputs outputs() {
+    SlamOutputs o;
+    o.pose = [this](const pose_xyt_t& m, int64_t t) { poses.push_back({m, t}); };
+    o.map = [this](const occupancy_grid_t& m, int64_t t) { maps.push_back({m, t}); };
+    o.warning = [this](const std::string& w) { warnings.push_back(w); };
+    return o;
+  }
+};
+}  // namespace
+
+TEST(SlamSystem, AScanWaitsForThePoseAtItsEnd) {
+  Recorder rec;
+  SlamSystem s(SlamParams{}, rec.outputs());
+  s.on_pose(pose_msg(1000000), 10);
+  s.on_lidar(scan_msg(1000000, 200000), 11);
+  EXPECT_EQ(s.stats().scans_processed, 0);  // the end pose (t = 1.2 s) is not known yet
+  s.on_pose(pose_msg(1100000), 12);
+  EXPECT_EQ(s.stats().scans_processed, 0);
+  s.on_pose(pose_msg(1200000, 0.1f), 13);
+  ASSERT_EQ(s.stats().scans_processed, 1);
+  ASSERT_EQ(rec.poses.size(), 1u);
+  EXPECT_EQ(rec.poses[0].first.utime, 1000000);  // SLAM_POSE carries the scan's utime
+  EXPECT_FLOAT_EQ(rec.poses[0].first.x, 0.1f);   // and the pose at the scan's end
+  EXPECT_EQ(rec.poses[0].second, 13);            // emitted at the triggering input's event time
+  ASSERT_EQ(rec.maps.size(), 1u);
+  EXPECT_EQ(rec.maps[0].first.utime, 1000000);
+  EXPECT_EQ(rec.maps[0].first.width, 200);
+  // The first beam (theta 0, +x) leaves from the start pose (0, 0): it ends 1 m out, in cell 120.
+  EXPECT_EQ(s.map()(120, 100), 3);
+  EXPECT_EQ(s.map()(122, 100), 0);
+}
+
+TEST(SlamSystem, MapEveryNScansAndAFinalMap) {
+  Recorder rec;
+  SlamParams p;
+  p.map_every_n_scans = 3;
+  SlamSystem s(p, rec.outputs());
+  for (int k = 0; k < 7; ++k) {
+    s.on_pose(pose_msg(k * 200000), k);
+    s.on_lidar(scan_msg(k * 200000, 190000), k);
+  }
+  s.on_pose(pose_msg(7 * 200000), 99);
+  EXPECT_EQ(s.stats().scans_processed, 7);
+  EXPECT_EQ(rec.maps.size(), 2u);  // after scans 3 and 6
+  s.finish(100);
+  EXPECT_EQ(rec.maps.size(), 3u);  // the final map (scan 7)
+  EXPECT_EQ(rec.maps.back().first.utime, 6 * 200000);
+  s.finish(101);
+  EXPECT_EQ(rec.maps.size(), 3u);  // nothing new
+}
+
+TEST(SlamSystem, FinishFlushesScansWithinTheToleranceAndDropsOthers) {
+  Recorder rec;
+  SlamSystem s(SlamParams{}, rec.outputs());
+  s.on_pose(pose_msg(0), 0);
+  s.on_lidar(scan_msg(0, 200000), 1);           // end 0.2 s past the last pose: within 0.25 s
+  s.on_lidar(scan_msg(5000000, 200000), 2);     // 5 s later: no pose near it
+  s.finish(3);
+  EXPECT_EQ(s.stats().scans_processed, 1);
+  EXPECT_EQ(s.stats().scans_without_pose, 1);
+  EXPECT_EQ(rec.warnings.size(), 1u);
+}
+
+TEST(SlamSystem, PosesOnAnotherClockAreReportedOnce) {
+  Recorder rec;
+  SlamSystem s(SlamParams{}, rec.outputs());
+  for (int k = 0; k < 5; ++k) {
+    s.on_pose(pose_msg(900000000000 + k * 200000), k);
+    s.on_lidar(scan_msg(k * 200000, 190000), k);
+  }
+  EXPECT_EQ(s.stats().scans_processed, 0);
+  EXPECT_EQ(s.stats().scans_without_pose, 5);
+  EXPECT_EQ(rec.warnings.size(), 1u);
+}
+
+TEST(SlamSystem, BadScansAndOutOfOrderPosesAreCounted) {
+  Recorder rec;
+  SlamSystem s(SlamParams{}, rec.outputs());
+  lidar_t bad = scan_msg(0, 1000);
+  bad.num_ranges = 3;  // does not match the arrays
+  s.on_lidar(bad, 0);
+  EXPECT_EQ(s.stats().scans_rejected, 1);
+  s.on_pose(pose_msg(10), 0);
+  s.on_pose(pose_msg(5), 0);
+  EXPECT_EQ(s.stats().poses_out_of_order, 1);
+}
+
+TEST(SlamSystem, ScansStampedAtOnceAreSpreadOverTheMeasuredPeriod) {
+  Recorder rec;
+  SlamSystem s(SlamParams{}, rec.outputs());
+  s.on_lidar(scan_msg(0, 100), 0);        // first scan: the default period
+  EXPECT_DOUBLE_EQ(s.stats().last_scan_period_s, 0.2);
+  s.on_lidar(scan_msg(75000, 100), 0);    // 13 Hz robot
+  EXPECT_DOUBLE_EQ(s.stats().last_scan_period_s, 0.075);
+  s.on_lidar(scan_msg(2000000, 100), 0);  // a gap: back to the default
+  EXPECT_DOUBLE_EQ(s.stats().last_scan_period_s, 0.2);
+}
+
+TEST(SlamSystem, BadModeParametersAreRejected) {
+  SlamParams p;
+  p.mode = SlamMode::kLocalizationOnly;  // without a map
+  EXPECT_THROW(SlamSystem(p, {}), std::invalid_argument);
+  p.localization_map = OccupancyGrid(GridGeometry{0, 0, 0.05, 20, 20});  // a map without obstacles
+  EXPECT_THROW(SlamSystem(p, {}), std::invalid_argument);
+  p.mode = SlamMode::kFullSlam;
+  EXPECT_NO_THROW(SlamSystem(p, {}));
+  p.pf.num_particles = 0;
+  EXPECT_THROW(SlamSystem(p, {}), std::invalid_argument);
+  p.pf.num_particles = 100;
+  p.mode = SlamMode::kMappingOnly;
+  p.map_geometry.width = 0;
+  EXPECT_THROW(SlamSystem(p, {}), std::invalid_argument);
+}

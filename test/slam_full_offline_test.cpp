@@ -1,0 +1,62 @@
+// Full SLAM through slam_main's orchestration (no mode flag) on the shipped simulator logs, fixed seed.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include <nlohmann/json.hpp>
+
+#include "common/lcm_log.hpp"
+#include "slam/map_file.hpp"
+#include "slam/map_metrics.hpp"
+#include "slam/slam_offline.hpp"
+
+using namespace botlab;
+namespace fs = std::filesystem;
+
+namespace {
+std::string data(const std::string& name) { return std::string(BOTLAB_DATA_DIR) + "/" + name; }
+}  // namespace
+
+// Issue 5 targets: trajectory RMSE <= 5 cm, max <= 12 cm, final map correlation >= 0.85.
+TEST(SlamFullOffline, ShippedLogsWithinTheTargets) {
+  int found = 0;
+  for (const char* name : {"obstacle_10mx10m_5cm", "drive_square_10mx10m_5cm"}) {
+    const std::string log = data(std::string(name) + ".log"), map = data(std::string(name) + ".map");
+    if (!fs::exists(log) || !fs::exists(map)) continue;
+    ++found;
+    SlamParams p;
+    p.mode = SlamMode::kFullSlam;
+    p.pf.seed = 3;
+    SlamRunOptions opt;
+    opt.quiet = true;
+    const std::string dir = ::testing::TempDir() + "/slam_full_" + name;
+    fs::remove_all(dir);
+    opt.out_dir = std::string(name) == "obstacle_10mx10m_5cm" ? dir : "";
+    const OfflineResult r = run_slam_offline(log, opt, p);
+    ASSERT_TRUE(r.summary["error"].is_object()) << name;
+    const auto& e = r.summary["error"];
+    EXPECT_LE(e["rmse_m"].get<double>(), 0.05) << name;
+    EXPECT_LE(e["max_m"].get<double>(), 0.12) << name;
+    const MapComparison c = compare_maps(r.map, load_map(map));
+    EXPECT_GE(c.correlation, 0.85) << name;
+    EXPECT_GT(r.summary["scans_mapped"].get<int>(), 100) << name;
+    std::printf("%s: RMSE %.2f cm, max %.2f cm, heading %.2f deg, correlation %.4f, coverage %.4f\n", name,
+                100 * e["rmse_m"].get<double>(), 100 * e["max_m"].get<double>(), e["mean_heading_deg"].get<double>(),
+                c.correlation, c.coverage);
+    if (opt.out_dir.empty()) continue;
+    // SLAM_POSE per scan, SLAM_MAP as it grows, SLAM_PARTICLES.
+    LogReader out(dir + "/slam.log");
+    int poses = 0, maps = 0, particles = 0;
+    out.on<pose_xyt_t>("SLAM_POSE", [&](const pose_xyt_t&, int64_t) { ++poses; });
+    out.on<occupancy_grid_t>("SLAM_MAP", [&](const occupancy_grid_t&, int64_t) { ++maps; });
+    out.on<particles_t>("SLAM_PARTICLES", [&](const particles_t&, int64_t) { ++particles; });
+    out.run();
+    EXPECT_EQ(poses, r.stats.scans_processed);
+    EXPECT_EQ(particles, r.stats.scans_processed);
+    EXPECT_EQ(maps, r.stats.maps_published);
+    EXPECT_GE(maps, r.stats.scans_mapped);  // after every scan that changed the map
+    EXPECT_TRUE(fs::exists(dir + "/trajectory.tum"));
+    EXPECT_TRUE(fs::exists(dir + "/truth.tum"));
+  }
+  if (found == 0) GTEST_SKIP() << "no shipped logs in data/";
+}

@@ -1,0 +1,115 @@
+// slam_main --mapping-only live on LCM, driven by /usr/bin/lcm-logplayer on this test's own port:
+// SLAM_MAP must arrive, and the map the live run writes at SIGINT must match the offline map.
+#include <gtest/gtest.h>
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <filesystem>
+#include <thread>
+
+#include <lcm/lcm-cpp.hpp>
+
+#include "common/lcm_subscribe.hpp"
+#include "slam/map_file.hpp"
+#include "slam/map_metrics.hpp"
+#include "slam/occupancy_grid_msg.hpp"
+#include "slam/slam_offline.hpp"
+
+using namespace botlab;
+namespace fs = std::filesystem;
+
+namespace {
+constexpr const char* kUrl = "udpm://239.255.76.67:7720?ttl=0";
+
+pid_t spawn(const std::vector<std::string>& args) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    std::vector<char*> argv;
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    execv(argv[0], argv.data());
+    _exit(127);
+  }
+  return pid;
+}
+
+// Waits for a child up to timeout_s; returns its exit status, or -1 (and kills it) on timeout.
+int wait_for(pid_t pid, double timeout_s) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  while (std::chrono::steady_clock::now() < end) {
+    int status = 0;
+    if (waitpid(pid, &status, WNOHANG) == pid) return WIFEXITED(status) ? WEXITSTATUS(status) : 128;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  kill(pid, SIGKILL);
+  waitpid(pid, nullptr, 0);
+  return -1;
+}
+
+struct MapListener {
+  std::atomic<int> count{0};
+  occupancy_grid_t last;
+};
+}  // namespace
+
+TEST(SlamMappingLive, LogplayerDrivesSlamMainAndTheMapMatchesOffline) {
+  std::string log = BOTLAB_DATA_DIR "/obstacle_10mx10m_5cm.log";
+  if (!fs::exists(log)) log = BOTLAB_SHARED_DIR "/botlab/logs/sweep_drive_square_10mx10m_5cm.log";
+  if (!fs::exists(log)) GTEST_SKIP() << "neither data/obstacle_10mx10m_5cm.log nor ../shared/botlab";
+  if (!fs::exists("/usr/bin/lcm-logplayer")) GTEST_SKIP() << "no /usr/bin/lcm-logplayer";
+
+  SlamRunOptions opt;
+  opt.pose_channel = "TRUE_POSE";
+  opt.quiet = true;
+  const OfflineResult offline = run_slam_offline(log, opt, SlamParams{});
+
+  lcm::LCM lcm(kUrl);
+  ASSERT_TRUE(lcm.good());
+  MapListener listener;
+  CheckedSubscriber sub(lcm);
+  sub.subscribe<occupancy_grid_t>("SLAM_MAP", [&](const occupancy_grid_t& m, const std::string&) {
+    listener.last = m;
+    ++listener.count;
+  });
+  std::atomic<bool> stop{false};
+  std::thread rx([&] {
+    while (!stop) lcm.handleTimeout(50);
+  });
+
+  const std::string dir = ::testing::TempDir() + "/slam_live";
+  fs::remove_all(dir);
+  const pid_t slam = spawn({SLAM_MAIN_PATH, "--mapping-only", "--pose-channel", "TRUE_POSE", "--lcm-url", kUrl,
+                            "--out", dir, "--quiet"});
+  ASSERT_GT(slam, 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(700));  // let it subscribe
+  const pid_t player = spawn({"/usr/bin/lcm-logplayer", "--speed=16", "--regexp=^(LIDAR|TRUE_POSE)$",
+                              std::string("--lcm-url=") + kUrl, log});
+  ASSERT_GT(player, 0);
+  EXPECT_EQ(wait_for(player, 60.0), 0) << "lcm-logplayer";
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));  // the last messages in flight
+  kill(slam, SIGINT);
+  EXPECT_EQ(wait_for(slam, 20.0), 0) << "slam_main after SIGINT";
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  stop = true;
+  rx.join();
+
+  EXPECT_GT(listener.count.load(), 10);
+  OccupancyGrid last;
+  std::string error;
+  ASSERT_TRUE(grid_from_msg(listener.last, &last, &error)) << error;
+  EXPECT_EQ(last.width(), offline.map.width());
+  ASSERT_TRUE(fs::exists(dir + "/map.map"));
+  const OccupancyGrid live = load_map(dir + "/map.map");
+  ASSERT_EQ(live.num_cells(), offline.map.num_cells());
+  std::size_t same = 0;
+  for (std::size_t i = 0; i < live.num_cells(); ++i) same += live.at_index(i) == offline.map.at_index(i);
+  // The same messages in the same order give the same map; a datagram lost on a loaded machine may not.
+  EXPECT_GE(static_cast<double>(same) / live.num_cells(), 0.99);
+  EXPECT_GE(map_correlation(live, offline.map), 0.98);
+  std::printf("live map: %zu of %zu cells equal to the offline map; %d SLAM_MAP messages received\n", same,
+              live.num_cells(), listener.count.load());
+}
