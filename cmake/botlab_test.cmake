@@ -23,7 +23,7 @@ endfunction()
 # botlab_add_benchmark(NAME SOURCES ... LIBS ...): a Google Benchmark executable (not a test).
 function(botlab_add_benchmark NAME)
   cmake_parse_arguments(B "" "" "SOURCES;LIBS" ${ARGN})
-  if(NOT benchmark_FOUND)
+  if(NOT benchmark_FOUND OR BOTLAB_SANITIZE)  # benchmarks measure speed: not in the sanitizer build
     return()
   endif()
   add_executable(${NAME} ${B_SOURCES})

@@ -8,7 +8,7 @@ shift || true
 gen=()
 command -v ninja >/dev/null 2>&1 && gen=(-G Ninja)
 san=()
-[ "${BOTLAB_SANITIZE:-0}" = 1 ] && san=(-DBOTLAB_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo)
+[ "${BOTLAB_SANITIZE:-0}" = 1 ] && san=(-DBOTLAB_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1")
 if [ ! -f "$dir/CMakeCache.txt" ]; then
   cmake -S . -B "$dir" "${gen[@]}" "${san[@]}" "$@" >/dev/null
 fi

@@ -27,6 +27,7 @@ TEST(SlamFullOffline, ShippedLogsWithinTheTargets) {
     SlamParams p;
     p.mode = SlamMode::kFullSlam;
     p.pf.seed = 3;
+    p.pf.num_particles = 300;  // slam_main's full SLAM default
     SlamRunOptions opt;
     opt.quiet = true;
     const std::string dir = ::testing::TempDir() + "/slam_full_" + name;

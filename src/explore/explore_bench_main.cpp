@@ -42,10 +42,14 @@ int main(int argc, char** argv) {
   app.add_option("--slip-sigma", p.sim.odometry.slip_sigma, "random wheel slip (stationary std. dev.)")
       ->capture_default_str()->check(CLI::NonNegativeNumber);
   app.add_option("--particles", particles, "SLAM particles (default: SlamParams' default)")->check(CLI::PositiveNumber);
+  double radius = kExploreRobotRadiusM;
+  app.add_option("--robot-radius", radius, "A* and frontier-goal robot radius (m)")->capture_default_str()
+      ->check(CLI::PositiveNumber);
   app.add_flag("--events", events, "print the exploration's events");
   app.add_flag("-q,--quiet", quiet, "print only the result line");
   CLI11_PARSE(app, argc, argv);
 
+  p.explore = default_explore_settings(radius);
   p.sim.seed = seed;
   p.slam.pf.seed = seed;
   if (particles > 0) p.slam.pf.num_particles = particles;
@@ -93,9 +97,9 @@ int main(int argc, char** argv) {
     f << j.dump(2) << "\n";
   }
   if (quiet) {
-    std::printf("%s %s time %.1f s coverage %.3f correlation %.3f home %.3f m collisions %d\n", name.c_str(),
+    std::printf("%s %s time %.1f s coverage %.3f correlation %.3f (%.3f) home %.3f m collisions %d\n", name.c_str(),
                 r.completed ? "COMPLETE" : r.final_state.c_str(), r.exploration_time_s, r.coverage, r.correlation,
-                r.final_distance_m, r.collisions);
+                r.correlation_reachable, r.final_distance_m, r.collisions);
   } else {
     std::cout << result_to_text(name + " (" + slam_mode + " SLAM, seed " + std::to_string(seed) + ")", r);
   }

@@ -79,7 +79,10 @@ void ExploreLoop::on_slam_pose(const pose_xyt_t& msg) {
   }
   // The controller takes the pose with the time it holds for (the scan's end: pose_time_offset_s = 0).
   controller_.set_pose(tp);
-  if (!ex_.finished()) handle(ex_.update(tp.utime, &pose_, nullptr), tp.utime);
+  // Full SLAM maps no scans of a standing robot: re-examine the last map now and then (lcm_exploration_node).
+  const bool refeed = has_map_ && tp.utime - last_map_fed_utime_ >= seconds_to_utime(p_.map_refeed_s);
+  if (refeed) last_map_fed_utime_ = tp.utime;
+  if (!ex_.finished()) handle(ex_.update(tp.utime, &pose_, refeed ? &grid_ : nullptr), tp.utime);
 }
 
 void ExploreLoop::on_slam_map(const occupancy_grid_t& msg) {
@@ -89,6 +92,8 @@ void ExploreLoop::on_slam_map(const occupancy_grid_t& msg) {
     taps_.slam_map(msg);
     last_map_tap_utime_ = msg.utime;
   }
+  has_map_ = true;
+  last_map_fed_utime_ = msg.utime;
   if (!ex_.finished()) handle(ex_.update(msg.utime, has_pose_ ? &pose_ : nullptr, &grid_), msg.utime);
 }
 
@@ -138,6 +143,11 @@ ExploreResult ExploreLoop::run() {
   const MapComparison mc = compare_maps(slam_->map(), truth_);
   r_.coverage = mc.coverage;
   r_.correlation = mc.correlation;
+  OccupancyGrid observable = truth_;
+  const std::vector<uint8_t> reach = reachable_free_cells(truth_);
+  for (std::size_t i = 0; i < reach.size(); ++i)
+    if (!reach[i] && observable.cells()[i] < 0) observable.cells()[i] = 0;
+  r_.correlation_reachable = map_correlation(slam_->map(), observable);
   r_.final_true = sim_.true_pose();
   r_.final_slam = pose_;
   r_.final_distance_m = std::hypot(r_.final_true.x, r_.final_true.y);

@@ -46,6 +46,7 @@ struct ExploreLoopParams {
   double max_sim_s = 1200.0;         // give up (FAILED "timeout") after this much simulated time
   double tail_s = 0.5;               // simulate this long after COMPLETE/FAILED (the robot settles)
   double log_map_period_s = 1.0;     // SLAM_MAP tap rate (the loop itself sees every map)
+  double map_refeed_s = 1.0;         // as motion_planner --explore: no new map this long, re-examine the last
 };
 
 struct ExploreResult {
@@ -55,7 +56,11 @@ struct ExploreResult {
   double exploration_time_s = 0.0;   // simulated s from the first status message to COMPLETE (or the end)
   double sim_time_s = 0.0;
   double coverage = 0.0;             // of the reachable free truth cells (map_metrics.hpp)
-  double correlation = 0.0;          // map correlation against the truth
+  double correlation = 0.0;          // map correlation against the truth (DESIGN.md 6: all cells known in both)
+  // The same against the observable truth: the truth's free cells not reachable from the start (behind the
+  // outer walls, inside thick walls) made unknown. Thin (one-cell) walls get range noise pushed through them,
+  // which the plain correlation scores against "free" cells outside the arena the robot can never see.
+  double correlation_reachable = 0.0;
   double final_distance_m = 0.0;     // true robot position to (0,0) at the end
   double final_slam_distance_m = 0.0;  // SLAM's estimate to (0,0) at the end
   double final_pose_error_m = 0.0;   // SLAM's estimate against the truth at the end
@@ -111,6 +116,8 @@ class ExploreLoop {
   OccupancyGrid grid_;
   Pose2D pose_;
   bool has_pose_ = false;
+  bool has_map_ = false;
+  int64_t last_map_fed_utime_ = 0;
   int64_t first_status_utime_ = -1, finish_utime_ = -1, last_map_tap_utime_ = 0;
   std::vector<TimedPose> slam_traj_, true_traj_;
   std::map<int64_t, Pose2D> true_at_scan_;  // true pose at each scan end, by the scan utime

@@ -18,6 +18,7 @@ nlohmann::json result_to_json(const ExploreResult& r, const ExploreTargets& t) {
   j["sim_time_s"] = r.sim_time_s;
   j["coverage"] = r.coverage;
   j["correlation"] = r.correlation;
+  j["correlation_reachable"] = r.correlation_reachable;
   j["final_distance_m"] = r.final_distance_m;
   j["final_slam_distance_m"] = r.final_slam_distance_m;
   j["final_pose_error_m"] = r.final_pose_error_m;
@@ -40,7 +41,7 @@ std::string result_to_text(const std::string& name, const ExploreResult& r, cons
                 "%s: %s%s%s\n"
                 "  exploration time   %8.1f s (simulated; %.1f s wall, %.0fx real time)\n"
                 "  coverage           %8.3f   (target >= %.2f)\n"
-                "  map correlation    %8.3f   (target >= %.2f)\n"
+                "  map correlation    %8.3f   (target >= %.2f; %.3f against the reachable truth)\n"
                 "  final distance     %8.3f m (true pose to (0,0); target <= %.2f; SLAM says %.3f m)\n"
                 "  SLAM pose error    %8.3f m at the end, %.3f m max over the scans\n"
                 "  collisions         %8d\n"
@@ -49,7 +50,7 @@ std::string result_to_text(const std::string& name, const ExploreResult& r, cons
                 name.c_str(), r.completed ? "COMPLETE" : r.final_state.c_str(), r.reason.empty() ? "" : ": ",
                 r.reason.c_str(), r.exploration_time_s, r.wall_time_s,
                 r.wall_time_s > 0 ? r.sim_time_s / r.wall_time_s : 0.0, r.coverage, t.min_coverage, r.correlation,
-                t.min_correlation, r.final_distance_m, t.max_final_distance_m, r.final_slam_distance_m,
+                t.min_correlation, r.correlation_reachable, r.final_distance_m, t.max_final_distance_m, r.final_slam_distance_m,
                 r.final_pose_error_m, r.max_pose_error_m, r.collisions, r.distance_driven_m,
                 meets_targets(r, t) ? "MET" : "NOT MET");
   return b;

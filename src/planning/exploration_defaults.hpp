@@ -11,9 +11,10 @@ struct ExploreSettings {
   ExplorationParams exploration;
 };
 
-// A* and the frontier goals use one robot radius. 0.13 m: the Mbot's 0.1 m disc plus half a 5 cm cell,
-// so a robot on a safe cell never overlaps a wall cell (0.10 lets the disc touch wall cells).
-constexpr double kExploreRobotRadiusM = 0.13;
+// A* and the frontier goals use one robot radius. 0.12 m: the Mbot's 0.1 m disc plus most of half a 5 cm cell,
+// so a robot on a safe cell keeps clear of wall cells (0.10 lets the disc touch them; 0.13 closes the
+// narrow passages of the figure8 and e_shape worlds once noisy scans thicken their walls, explore_bench).
+constexpr double kExploreRobotRadiusM = 0.12;
 
 inline ExploreSettings default_explore_settings(double robot_radius_m = kExploreRobotRadiusM) {
   ExploreSettings s;

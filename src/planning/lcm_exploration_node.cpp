@@ -22,18 +22,20 @@ namespace botlab {
 namespace {
 
 std::atomic<bool> g_stop{false};
-extern "C" void on_signal(int) { g_stop = true; }
+extern "C" void on_explore_signal(int) { g_stop = true; }
 
 // Feeds SLAM_MAP / SLAM_POSE to the state machine and publishes what each update returns.
 struct ExploreHandler {
-  lcm::LCM* lcm;
-  const ExplorationRunOptions* opt;
-  MotionPlanner* planner;
-  Exploration* ex;
+  lcm::LCM* lcm = nullptr;
+  const ExplorationRunOptions* opt = nullptr;
+  MotionPlanner* planner = nullptr;
+  Exploration* ex = nullptr;
   OccupancyGrid grid;
   Pose2D pose;
   bool has_pose = false;
   int64_t last_msg_utime = 0;     // message clock: the newest utime seen
+  bool has_map = false;
+  int64_t last_map_fed_utime = 0; // when the state machine last got a map (message clock)
   double last_publish_wall = -1e9;
   ExplorationState last_state = ExplorationState::kInitializing;
 
@@ -63,6 +65,8 @@ struct ExploreHandler {
       return;
     }
     last_msg_utime = std::max(last_msg_utime, m.utime);
+    has_map = true;
+    last_map_fed_utime = last_msg_utime;
     handle(ex->update(last_msg_utime, has_pose ? &pose : nullptr, &grid));
   }
   void on_pose(const pose_xyt_t& m) {
@@ -74,7 +78,12 @@ struct ExploreHandler {
     pose = p.pose;
     has_pose = true;
     last_msg_utime = std::max(last_msg_utime, p.utime);
-    handle(ex->update(last_msg_utime, &pose, nullptr));
+    // Full SLAM maps only scans taken after the robot moved, so a robot standing at a frontier goal gets
+    // no new map, and the state machine judges a reached goal on a map newer than the arrival. The latest
+    // map is still the current one: hand it over again after opt->map_refeed_s without a new map.
+    const bool refeed = has_map && last_msg_utime - last_map_fed_utime >= seconds_to_utime(opt->map_refeed_s);
+    if (refeed) last_map_fed_utime = last_msg_utime;
+    handle(ex->update(last_msg_utime, &pose, refeed ? &grid : nullptr));
   }
 };
 
@@ -98,14 +107,18 @@ int run_exploration_live(const std::string& lcm_url, const ExplorationRunOptions
     const PlannedPath p = planner.plan_on(m, s, g);
     return PathQueryResult{p.result.found(), p.poses, p.result.message};
   });
-  ExploreHandler h{&lcm, &opt, &planner, &ex, {}, {}, false, 0, -1e9, ExplorationState::kInitializing};
+  ExploreHandler h;
+  h.lcm = &lcm;
+  h.opt = &opt;
+  h.planner = &planner;
+  h.ex = &ex;
   const ChannelNames& ch = opt.channels;
   // subscribeFunction (plain function pointers), as lcm_motion_planner.cpp: avoids UBSan's false positive.
   lcm.subscribeFunction(ch.slam_map, &map_cb, &h);
   lcm.subscribeFunction(ch.slam_pose, &pose_cb, &h);
   g_stop = false;
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
+  std::signal(SIGINT, on_explore_signal);
+  std::signal(SIGTERM, on_explore_signal);
   if (!opt.quiet)
     std::cerr << "motion_planner: exploring on " << lcm_url << " (" << ch.slam_map << " + " << ch.slam_pose << " -> "
               << ch.exploration_status << " + " << ch.controller_path << "); Ctrl-C to stop\n";
@@ -114,6 +127,7 @@ int run_exploration_live(const std::string& lcm_url, const ExplorationRunOptions
   double finished_at = -1.0;
   while (!g_stop) {
     if (lcm.handleTimeout(50) < 0) {
+      if (g_stop) break;  // a signal interrupted the wait
       std::cerr << "motion_planner: LCM receive failed\n";
       return 1;
     }

@@ -20,6 +20,7 @@ struct ExplorationRunOptions {
   double linger_s = 1.0;         // keep publishing the final status this long before exiting
   double idle_status_hz = 2.0;   // status rate while no message arrives (INITIALIZING, or finished)
   int team_number = 0;
+  double map_refeed_s = 1.0;     // no new SLAM_MAP for this long (message time): the last map is re-examined
   bool quiet = false;
 };
 

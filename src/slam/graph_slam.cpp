@@ -56,6 +56,15 @@ void GraphSlam::add_scan(const LaserScan& scan, const Pose2D& odom_start, const 
   }
   rec.node = static_cast<int>(nodes_.size()) - 1;
   rec.from_node = rec.node >= 0 ? relative(nodes_.back().odom_end, odom_start) : Pose2D{};
+  if (rec.node >= 0 && params_.match_every_scan && !local_map_.empty()) {
+    // Between nodes the pose comes from a match against the local map too: wheel odometry turns badly.
+    build_moving_scan(scan, odom_start, odom_end, MovingScanParams{1}, &rays_);
+    scan_end_points(rays_, params_.min_range_m, params_.max_range_m, params_.match_beam_stride, &points_);
+    const Pose2D& node_pose = graph_.nodes()[rec.node];
+    const ScanMatchResult m = local_matcher_.match(points_, compose(node_pose, odom_since), local_map_);
+    if (m.score >= params_.local_min_score)
+      rec.from_node = compose(relative(node_pose, m.pose), relative(odom_end, odom_start));
+  }
   scans_.push_back(rec);
 }
 

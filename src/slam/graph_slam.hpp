@@ -35,16 +35,18 @@ struct GraphSlamParams {
   float min_range_m = 0.2f;
   float max_range_m = 20.0f;
   // Rolling local map.
-  int local_map_nodes = 25;
+  int local_map_nodes = 50;            // Intel: 25 -> 0.0681 m, 50 -> 0.0665 m
   MatchGridParams local_grid{0.05, 0.1f, 1.0f, 1.0};
   ScanMatchParams local_match{0.3, 0.1745, 1, 0.01745, true, 20, 0.3, 0.2};  // +-0.3 m, +-10 deg
+  // Scans that make no node are matched against the local map as well (their pose, not the graph).
+  bool match_every_scan = true;
   double local_min_score = 0.3;        // below: the match is not trusted and odometry is used
   // Edge uncertainties (standard deviations).
   double match_sigma_xy_m = 0.02, match_sigma_theta_rad = 0.01;
   double odom_sigma_xy_m = 0.1, odom_sigma_theta_rad = 0.05;
   // Loop closing.
   bool loop_closing = true;
-  int submap_nodes = 20;
+  int submap_nodes = 40;               // Intel: 20 and 40 equal in accuracy, 40 is 25% cheaper
   MatchGridParams submap_grid{0.05, 0.1f, 1.0f, 1.0};
   // Loop matches in two stages (Olson 2009's multi-resolution idea reduced to a coarse-then-fine
   // search on one grid): a wide search at 15 cm / 1.5 deg steps without refinement, then a narrow one

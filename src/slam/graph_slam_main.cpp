@@ -2,6 +2,7 @@
 // ODOMETRY; writes DIR/trajectory.tum (one pose per LIDAR utime), DIR/map.map and DIR/map.png, and
 // prints the node, loop-closure and timing figures (also DIR/stats.json).
 #include <chrono>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -30,7 +31,7 @@ int main(int argc, char** argv) {
   botlab::ScanImportParams import;
   import.max_range_m = 50.0;
   int max_scans = 0;
-  bool no_loops = false;
+  bool no_loops = false, no_every = false;
   app.add_option("--log", log_path, "LCM log with LIDAR and ODOMETRY")->required();
   app.add_option("--out", out_dir, "output directory")->required();
   app.add_option("--max-scans", max_scans, "stop after this many scans (0: all)");
@@ -44,10 +45,14 @@ int main(int argc, char** argv) {
   app.add_option("--optimize-every", p.optimize_every_closures, "optimise after this many closures")
       ->capture_default_str();
   app.add_option("--huber", p.optimizer.huber_delta, "Huber kernel width of loop edges (sigmas)")->capture_default_str();
+  app.add_flag("--no-match-every-scan", no_every, "scans between nodes take odometry, not a local match");
+  app.add_option("--local-map-nodes", p.local_map_nodes, "nodes in the rolling local map")->capture_default_str();
+  app.add_option("--submap-nodes", p.submap_nodes, "nodes per loop-closing submap")->capture_default_str();
   app.add_option("--cell", p.map_meters_per_cell, "final map cell size (m)")->capture_default_str();
   botlab::add_channel_flags(app, ch);
   CLI11_PARSE(app, argc, argv);
   p.loop_closing = !no_loops;
+  p.match_every_scan = !no_every;
   p.mapping.max_range_m = p.max_range_m;
   try {
     const auto t0 = std::chrono::steady_clock::now();
@@ -69,6 +74,7 @@ int main(int argc, char** argv) {
     if (odom.size() < 2) throw std::runtime_error(log_path + ": no odometry on channel " + ch.odometry +
                                                   " (graph_slam needs odometry for its match guesses)");
     const auto t1 = std::chrono::steady_clock::now();
+    const std::clock_t c1 = std::clock();
     botlab::GraphSlam slam(p);
     int used = 0, no_odom = 0;
     for (const auto& s : scans) {
@@ -83,6 +89,7 @@ int main(int argc, char** argv) {
     }
     slam.finish();
     const auto t2 = std::chrono::steady_clock::now();
+    const double slam_cpu_s = static_cast<double>(std::clock() - c1) / CLOCKS_PER_SEC;
     std::filesystem::create_directories(out_dir);
     const auto traj = slam.trajectory();
     botlab::write_tum(out_dir + "/trajectory.tum", traj);
@@ -99,15 +106,18 @@ int main(int argc, char** argv) {
                         {"scans_without_odometry", no_odom}, {"local_matches_rejected", st.local_matches_rejected},
                         {"loop_attempts", st.loop_attempts}, {"loop_closures", st.loop_closures},
                         {"optimizations", st.optimizations}, {"read_s", read_s}, {"slam_s", slam_s},
-                        {"map_s", map_s}, {"log_duration_s", log_s},
+                        {"map_s", map_s}, {"slam_cpu_s", slam_cpu_s}, {"log_duration_s", log_s},
                         {"real_time_factor", slam_s > 0 ? log_s / slam_s : 0.0},
-                        {"ms_per_scan", st.scans > 0 ? 1e3 * slam_s / st.scans : 0.0}};
+                        {"ms_per_scan", st.scans > 0 ? 1e3 * slam_s / st.scans : 0.0},
+                        {"cpu_real_time_factor", slam_cpu_s > 0 ? log_s / slam_cpu_s : 0.0},
+                        {"cpu_ms_per_scan", st.scans > 0 ? 1e3 * slam_cpu_s / st.scans : 0.0}};
     std::ofstream(out_dir + "/stats.json") << j.dump(2) << "\n";
     std::cout << "graph_slam: " << st.scans << " scans, " << st.nodes << " nodes, " << st.loop_closures
               << " loop closures of " << st.loop_attempts << " attempts, " << st.optimizations
               << " optimisations, " << st.local_matches_rejected << " local matches rejected\n"
               << "  read " << read_s << " s, slam " << slam_s << " s (" << j["ms_per_scan"].get<double>()
-              << " ms/scan, " << j["real_time_factor"].get<double>() << "x real time), map " << map_s << " s\n"
+              << " ms/scan, " << j["real_time_factor"].get<double>() << "x real time; CPU " << slam_cpu_s << " s, "
+              << j["cpu_real_time_factor"].get<double>() << "x real time), map " << map_s << " s\n"
               << "  wrote " << out_dir << "/trajectory.tum, map.map, map.png, stats.json\n";
     return 0;
   } catch (const std::exception& e) {

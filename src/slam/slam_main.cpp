@@ -66,8 +66,9 @@ int main(int argc, char** argv) {
   app.add_option("--lidar-max-range", params.scan_import.max_range_m, "longer lidar ranges are no returns, metres")
       ->capture_default_str();
   const std::string mcl = "Localization and SLAM (particle filter)";
-  app.add_option("--num-particles", pf.num_particles, "particles")->capture_default_str()
-      ->check(CLI::PositiveNumber)->group(mcl);
+  auto* particles_opt = app.add_option("--num-particles", pf.num_particles,
+                                       "particles (default 1000 in localization, 300 in full SLAM)")
+                            ->check(CLI::PositiveNumber)->group(mcl);
   app.add_option("--seed", pf.seed, "random seed (same seed + input = same output)")->capture_default_str()->group(mcl);
   app.add_flag("--global", params.global_init, "localization: start with particles over the whole free space")
       ->group(mcl);
@@ -126,6 +127,10 @@ int main(int argc, char** argv) {
   }
   params.mode = mapping_only ? SlamMode::kMappingOnly
                              : (localization_map.empty() ? SlamMode::kFullSlam : SlamMode::kLocalizationOnly);
+  // Full SLAM: 300 particles are as accurate as 1000 on the shipped logs (scripts/slam_benchmark.sh) at a
+  // third of the time.
+  constexpr int kFullSlamDefaultParticles = 300;
+  if (params.mode == SlamMode::kFullSlam && particles_opt->count() == 0) pf.num_particles = kFullSlamDefaultParticles;
   if (!initial.empty()) params.initial_pose = {initial[0], initial[1], initial[2]};
   if (params.global_init && params.mode != SlamMode::kLocalizationOnly) {
     std::cerr << "slam_main: --global needs --localization-only FILE.map\n";

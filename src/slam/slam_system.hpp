@@ -76,9 +76,11 @@ struct SlamParams {
   double slam_map_min_rot_rad = 0.02;
   int particles_every_n_scans = 1;  // publish SLAM_PARTICLES after every n-th scan (0: never)
   // Full SLAM: scan-to-map refinement of the estimate (slam/scan_matcher.hpp: correlative search, then
-  // Gauss-Newton) before the scan is mapped; the refined pose replaces the best particle's. The filter
-  // alone keeps a few-cm scatter per scan that the map then accumulates; the match removes most of it.
-  bool slam_refine = true;
+  // Gauss-Newton) before the scan is mapped; the refined pose replaces the best particle's. Off by
+  // default: on the 5 Hz simulator logs (5 cm between scans) the filter alone is better (RMSE 1.4 vs
+  // 4.2 cm on obstacle, 0.45 vs 1.4 cm on drive_square) and twice as fast; on the Intel log (0.55 m and
+  // 0.3 rad between scans, noisy odometry) it pays: trajectory RMSE 3.1 m instead of 21 m (--refine).
+  bool slam_refine = false;
   ScanMatchParams slam_match;
   double slam_match_min_score = 0.3;   // below: the match is not trusted, the filter's estimate is kept
   int slam_match_beam_stride = 1;

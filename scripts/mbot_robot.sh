@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# Robot side of the Mbot setup (issue 7 item 9): sensors and motor driver, slam_main and motion_controller on
+# the robot; the laptop runs scripts/mbot_laptop.sh (motion_planner, botgui).
+#
+#   scripts/mbot_robot.sh [--lcm-url URL] [--build DIR] [--mapping-only] [--map FILE.map] [--pose-time-offset S]
+#
+# --lcm-url: default udpm://239.255.76.67:7667?ttl=0 (this host only). Robot and laptop on ONE network:
+#   pass ttl=1 yourself, e.g. --lcm-url 'udpm://239.255.76.67:7667?ttl=1' (on both sides). Across networks
+#   use bot-lcm-tunnel (see the README section "Running on the Mbot").
+# --map FILE.map: localization only on a known map instead of full SLAM.
+# --pose-time-offset: the controller's offset of SLAM_POSE times (default 0.2 s: a real lidar driver stamps
+#   the scan's start while SLAM estimates the pose at its end; 0 for drivers that stamp the end, as mbot_sim).
+#
+# Sensors and motors: this project has NO Mbot drivers (no RPLidar driver, no firmware serial bridge). Start
+# your own: they must publish LIDAR (lidar_t), ODOMETRY (odometry_t), MBOT_ENCODERS, MBOT_TIMESYNC and obey
+# MBOT_MOTOR_COMMAND. Give their command lines in LIDAR_DRIVER_CMD and MBOT_DRIVER_CMD (the botlab ones were
+# rplidar_driver and the mbot firmware's LCM serial bridge); this script starts them first when set.
+set -u
+here="$(cd "$(dirname "$0")/.." && pwd)"
+url="udpm://239.255.76.67:7667?ttl=0"; build="${BOTLAB_BUILD:-$here/build}"; slam_args=(); offset=0.2
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --lcm-url) url="$2"; shift 2 ;;
+    --build) build="$2"; shift 2 ;;
+    --mapping-only) slam_args+=(--mapping-only); shift ;;
+    --map) slam_args+=(--localization-only "$2"); shift 2 ;;
+    --pose-time-offset) offset="$2"; shift 2 ;;
+    -h|--help) sed -n 2,19p "$0"; exit 0 ;;
+    *) echo "mbot_robot.sh: unknown argument $1" >&2; exit 2 ;;
+  esac
+done
+export LCM_DEFAULT_URL="$url"
+pids=()
+stop() { for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null; done; for p in "${pids[@]}"; do wait "$p" 2>/dev/null; done; }
+trap 'stop; exit 0' INT TERM
+if [ -n "${LIDAR_DRIVER_CMD:-}" ]; then bash -c "$LIDAR_DRIVER_CMD" & pids+=($!); else
+  echo "mbot_robot.sh: no lidar driver (set LIDAR_DRIVER_CMD): this project ships none; LIDAR must come from elsewhere" >&2; fi
+if [ -n "${MBOT_DRIVER_CMD:-}" ]; then bash -c "$MBOT_DRIVER_CMD" & pids+=($!); else
+  echo "mbot_robot.sh: no motor/odometry driver (set MBOT_DRIVER_CMD): this project ships none" >&2; fi
+"$build/src/slam/slam_main" --lcm-url "$url" "${slam_args[@]}" & pids+=($!)
+"$build/src/mbot/motion_controller" --lcm-url "$url" --pose-time-offset "$offset" & pids+=($!)
+echo "mbot_robot.sh: slam_main + motion_controller on $url; Ctrl-C to stop"
+wait

@@ -1,0 +1,106 @@
+// slam_main --localization-only and full SLAM live on LCM, driven by /usr/bin/lcm-logplayer on this
+// test's own port (7770): SLAM_POSE and SLAM_PARTICLES must arrive, and the summary the live run
+// writes at SIGINT must report errors against TRUE_POSE within the shipped-log targets.
+#include <gtest/gtest.h>
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <filesystem>
+#include <thread>
+
+#include <lcm/lcm-cpp.hpp>
+
+#include "common/lcm_subscribe.hpp"
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+#include <lcmtypes/particles_t.hpp>
+#include <lcmtypes/pose_xyt_t.hpp>
+
+using namespace botlab;
+namespace fs = std::filesystem;
+
+namespace {
+constexpr const char* kUrl = "udpm://239.255.76.67:7770?ttl=0";
+
+pid_t spawn(const std::vector<std::string>& args) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    std::vector<char*> argv;
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    execv(argv[0], argv.data());
+    _exit(127);
+  }
+  return pid;
+}
+
+// Waits for a child up to timeout_s; returns its exit status, or -1 (and kills it) on timeout.
+int wait_for(pid_t pid, double timeout_s) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  while (std::chrono::steady_clock::now() < end) {
+    int status = 0;
+    if (waitpid(pid, &status, WNOHANG) == pid) return WIFEXITED(status) ? WEXITSTATUS(status) : 128;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  kill(pid, SIGKILL);
+  waitpid(pid, nullptr, 0);
+  return -1;
+}
+
+void run_live(const std::vector<std::string>& mode_args, const std::string& name, double max_mean_m) {
+  const std::string log = BOTLAB_DATA_DIR "/drive_square_10mx10m_5cm.log";
+  const std::string map = BOTLAB_DATA_DIR "/drive_square_10mx10m_5cm.map";
+  if (!fs::exists(log) || !fs::exists(map)) GTEST_SKIP() << "no data/drive_square_10mx10m_5cm.log";
+  if (!fs::exists("/usr/bin/lcm-logplayer")) GTEST_SKIP() << "no /usr/bin/lcm-logplayer";
+  lcm::LCM lcm(kUrl);
+  ASSERT_TRUE(lcm.good());
+  std::atomic<int> poses{0}, particles{0};
+  CheckedSubscriber sub(lcm);
+  sub.subscribe<pose_xyt_t>("SLAM_POSE", [&](const pose_xyt_t&, const std::string&) { ++poses; });
+  sub.subscribe<particles_t>("SLAM_PARTICLES", [&](const particles_t&, const std::string&) { ++particles; });
+  std::atomic<bool> stop{false};
+  std::thread rx([&] {
+    while (!stop) lcm.handleTimeout(50);
+  });
+  const std::string dir = ::testing::TempDir() + "/slam_live_" + name;
+  fs::remove_all(dir);
+  std::vector<std::string> args = {SLAM_MAIN_PATH, "--lcm-url", kUrl, "--out", dir, "--quiet"};
+  args.insert(args.end(), mode_args.begin(), mode_args.end());
+  const pid_t slam = spawn(args);
+  ASSERT_GT(slam, 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(700));  // let it subscribe
+  const pid_t player = spawn({"/usr/bin/lcm-logplayer", "--speed=8", "--regexp=^(LIDAR|ODOMETRY|TRUE_POSE)$",
+                              std::string("--lcm-url=") + kUrl, log});
+  ASSERT_GT(player, 0);
+  EXPECT_EQ(wait_for(player, 60.0), 0) << "lcm-logplayer";
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  kill(slam, SIGINT);
+  EXPECT_EQ(wait_for(slam, 20.0), 0) << "slam_main after SIGINT";
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  stop = true;
+  rx.join();
+  EXPECT_GT(poses.load(), 250);  // 353 scans; a datagram may be lost on a loaded machine
+  EXPECT_GT(particles.load(), 250);
+  ASSERT_TRUE(fs::exists(dir + "/summary.json"));
+  std::ifstream in(dir + "/summary.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  ASSERT_TRUE(j["error"].is_object()) << j.dump(2);
+  EXPECT_LE(j["error"]["mean_m"].get<double>(), max_mean_m);
+  EXPECT_TRUE(fs::exists(dir + "/trajectory.tum"));
+  EXPECT_TRUE(fs::exists(dir + "/truth.tum"));
+  std::printf("%s live: %d SLAM_POSE, %d SLAM_PARTICLES received; mean error %.2f cm\n", name.c_str(),
+              poses.load(), particles.load(), 100 * j["error"]["mean_m"].get<double>());
+}
+}  // namespace
+
+TEST(SlamLocalizationLive, LogplayerDrivesLocalization) {
+  run_live({"--localization-only", BOTLAB_DATA_DIR "/drive_square_10mx10m_5cm.map", "--num-particles", "300"},
+           "localization", 0.03);
+}
+
+TEST(SlamLocalizationLive, LogplayerDrivesFullSlam) { run_live({}, "slam", 0.05); }
