@@ -111,4 +111,10 @@ if python3 "$ROOT/scripts/figures_mapping.py" --build "$BUILD" --out "$OUT" > "$
 else
   echo "figures.sh: figures_mapping.py failed (see $OUT/mapping.txt)" >&2
 fi
+# Other engineers' pages in the same folder (e.g. the exploration figures).
+for page in "$OUT"/*.md; do
+  [[ "$page" == "$INDEX" ]] && continue
+  echo "See also [$(basename "$page")]($(basename "$page"))." >> "$INDEX"
+  echo >> "$INDEX"
+done
 echo "figures.sh: $(ls "$OUT" | wc -l) entries in $OUT; index $INDEX"

@@ -109,6 +109,12 @@ void ExploreLoop::feed_sim_outputs() {
     if (!full) slam_->on_pose(pose_to_msg(t), t.utime);
     if (taps_.true_pose) taps_.true_pose(t);
   }
+  for (const SimCollision& c : out.collisions) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "t=%.1f s: COLLISION at (%.2f, %.2f, %.2f), command v %.2f w %.2f",
+                  utime_to_seconds(c.utime - p_.sim.start_utime), c.pose.x, c.pose.y, c.pose.theta, c.cmd_v, c.cmd_w);
+    r_.events.push_back(buf);
+  }
   for (const SimScan& s : out.scans) {
     ++r_.scans;
     true_at_scan_[s.scan.utime] = s.true_end.pose;
