@@ -9,6 +9,7 @@
 #include "slam/map_file.hpp"
 #include "slam/map_metrics.hpp"
 #include "slam/slam_offline.hpp"
+#include "test_process.hpp"
 
 using namespace botlab;
 namespace fs = std::filesystem;
@@ -39,6 +40,7 @@ TEST(SlamFullOffline, ShippedLogsWithinTheTargets) {
     EXPECT_LE(e["rmse_m"].get<double>(), 0.05) << name;
     EXPECT_LE(e["max_m"].get<double>(), 0.12) << name;
     const MapComparison c = compare_maps(r.map, load_map(map));
+    const double correlation = c.correlation;
     EXPECT_GE(c.correlation, 0.85) << name;
     EXPECT_GT(r.summary["scans_mapped"].get<int>(), 100) << name;
     std::printf("%s: RMSE %.2f cm, max %.2f cm, heading %.2f deg, correlation %.4f, coverage %.4f\n", name,
@@ -58,6 +60,16 @@ TEST(SlamFullOffline, ShippedLogsWithinTheTargets) {
     EXPECT_GE(maps, r.stats.scans_mapped);  // after every scan that changed the map
     EXPECT_TRUE(fs::exists(dir + "/trajectory.tum"));
     EXPECT_TRUE(fs::exists(dir + "/truth.tum"));
+    // slam_eval on the directory: the same ATE as summary.json, odometry much worse, the map measures.
+    const botlab_test::CommandResult ev = botlab_test::run_command(
+        std::string(SLAM_EVAL_PATH) + " " + dir + " --log " + log + " --truth-map " + map + " --json", false);
+    ASSERT_EQ(ev.status, 0) << ev.output;
+    const nlohmann::json j = nlohmann::json::parse(ev.output);
+    EXPECT_NEAR(j["trajectory"]["rmse_m"].get<double>(), e["rmse_m"].get<double>(), 1e-5);
+    EXPECT_GT(j["odometry"]["rmse_m"].get<double>(), 3 * j["trajectory"]["rmse_m"].get<double>());
+    EXPECT_NEAR(j["map"]["correlation"].get<double>(), correlation, 1e-3);
+    for (const char* f : {"truth.tum", "trajectory.tum", "odometry.tum"})
+      EXPECT_TRUE(fs::exists(dir + "/eval/" + f)) << f;
   }
   if (found == 0) GTEST_SKIP() << "no shipped logs in data/";
 }

@@ -73,7 +73,7 @@ int main(int argc, char** argv) {
   app.add_flag("--global", params.global_init, "localization: start with particles over the whole free space")
       ->group(mcl);
   app.add_flag("--inject,!--no-inject", pf.inject,
-               "augmented MCL: inject random particles when the fit drops (kidnapped robot); off in full SLAM")
+               "localization: augmented MCL, inject random particles when the fit drops (kidnapped robot)")
       ->group(mcl);
   app.add_option("--initial-pose", initial, "x y theta: the start pose (default 0 0 0)")->expected(3)->group(mcl);
   app.add_option("--alpha1", pf.action.alpha1, "action model: rotation noise from rotation")->capture_default_str()
@@ -132,6 +132,11 @@ int main(int argc, char** argv) {
   constexpr int kFullSlamDefaultParticles = 300;
   if (params.mode == SlamMode::kFullSlam && particles_opt->count() == 0) pf.num_particles = kFullSlamDefaultParticles;
   if (!initial.empty()) params.initial_pose = {initial[0], initial[1], initial[2]};
+  if (pf.inject && params.mode != SlamMode::kLocalizationOnly) {
+    // Random particles on a map being built would map the scan from wherever they win.
+    std::cerr << "slam_main: --inject needs --localization-only FILE.map\n";
+    return 2;
+  }
   if (params.global_init && params.mode != SlamMode::kLocalizationOnly) {
     std::cerr << "slam_main: --global needs --localization-only FILE.map\n";
     return 2;

@@ -73,7 +73,7 @@ void print_row(const char* name, const nlohmann::json& j) {
 int main(int argc, char** argv) {
   CLI::App app{"slam_eval: trajectory error (vs TRUE_POSE, start aligned) and map quality of a slam_main output"};
   std::string dir, log_path, truth_map;
-  bool json = false;
+  bool json = false, no_align = false;
   double offset_s = 0.0;
   ChannelNames ch;
   app.add_option("DIR", dir, "slam_main --out directory (trajectory.tum, map.map)")->required()
@@ -86,6 +86,9 @@ int main(int argc, char** argv) {
                  "ALSO report the errors with truth read this many seconds later than the estimate's time "
                  "(truth stamped late); the plain figures are always reported")->capture_default_str();
   app.add_flag("--json", json, "print JSON instead of text");
+  app.add_flag("--no-align", no_align,
+               "score in the log's frame without aligning the start (localization on a map in the truth's "
+               "frame, e.g. after --global)");
   add_channel_flags(app, ch);
   CLI11_PARSE(app, argc, argv);
 
@@ -110,6 +113,8 @@ int main(int argc, char** argv) {
     out["log"] = log_path;
     out["alignment"] = "start: the estimate (and odometry) moved rigidly so the first pose matches the truth at its time";
     TrajectoryErrorParams p;
+    p.align_start = !no_align;
+    if (no_align) out["alignment"] = "none: the estimate and odometry as logged, in the truth's frame";
     const TrajectoryErrors e = trajectory_errors(est, truth, p);
     const TrajectoryErrors o = trajectory_errors(resample(odom, est), truth, p);
     out["trajectory"] = stats_json(e);
@@ -133,7 +138,8 @@ int main(int argc, char** argv) {
       std::cout << out.dump(2) << "\n";
       return 0;
     }
-    std::printf("slam_eval %s vs %s (%s), start aligned\n", dir.c_str(), log_path.c_str(), ch.true_pose.c_str());
+    std::printf("slam_eval %s vs %s (%s), %s\n", dir.c_str(), log_path.c_str(), ch.true_pose.c_str(),
+                no_align ? "not aligned" : "start aligned");
     print_row("trajectory", out["trajectory"]);
     if (!odom.empty()) print_row("odometry (baseline)", out["odometry"]);
     if (offset_s != 0.0) {

@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# The main job: full SLAM on a shipped simulator log, then its scores and a picture.
+#   bash scripts/demo.sh [LOG] [OUT_DIR]
+# Installs what is missing and builds first. Writes OUT_DIR (default out/demo): map.map/png/pgm/yaml,
+# slam.log, trajectory.tum, truth.tum, summary.json, eval/ and demo.png (map, SLAM path in blue, truth in red).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+log=${1:-data/obstacle_10mx10m_5cm.log}
+out=${2:-out/demo}
+truth_map="${log%.log}.map"
+bash scripts/setup.sh
+bash scripts/build.sh build >/dev/null
+mkdir -p "$out"
+echo "== full SLAM on $log"
+build/src/slam/slam_main --log "$log" --out "$out" --no-progress
+echo "== evaluation against TRUE_POSE and $truth_map"
+eval_args=("$out" --log "$log")
+[ -f "$truth_map" ] && eval_args+=(--truth-map "$truth_map")
+build/bin/slam_eval "${eval_args[@]}"
+build/src/botgui/botgui --log "$log" --log "$out/slam.log" --png "$out/demo.png"
+echo "== outputs in $out (demo.png: map, SLAM trajectory in blue, ground truth in red)"
