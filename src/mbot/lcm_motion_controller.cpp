@@ -13,6 +13,7 @@
 #include <lcmtypes/timestamp_t.hpp>
 
 #include "common/lcm_convert.hpp"
+#include "common/lcm_subscribe.hpp"
 #include "common/time_utils.hpp"
 #include "mbot/clock_sync.hpp"
 
@@ -62,15 +63,6 @@ struct Handler {
   }
 };
 
-void on_path(const lcm::ReceiveBuffer* b, const std::string& c, const robot_path_t* m, Handler* h) { h->path(b, c, m); }
-void on_pose(const lcm::ReceiveBuffer* b, const std::string& c, const pose_xyt_t* m, Handler* h) { h->pose(b, c, m); }
-void on_odometry(const lcm::ReceiveBuffer* b, const std::string& c, const odometry_t* m, Handler* h) {
-  h->odometry(b, c, m);
-}
-void on_timesync(const lcm::ReceiveBuffer* b, const std::string& c, const timestamp_t* m, Handler* h) {
-  h->timesync(b, c, m);
-}
-
 }  // namespace
 
 int run_motion_controller(const MotionControllerRunOptions& opt) {
@@ -87,13 +79,16 @@ int run_motion_controller(const MotionControllerRunOptions& opt) {
   ClockSync clock;
   Handler h{&controller, &clock, opt.verbose};
   const std::string pose_channel = opt.pose_channel.empty() ? opt.channels.slam_pose : opt.pose_channel;
-  // subscribeFunction (plain function pointers): GCC's UBSan flags LCM's member-pointer dispatch in
-  // subscribe() as a null member access (a false positive that would fail the sanitizer run).
-  lcm.subscribeFunction(opt.channels.controller_path, &on_path, &h);
-  lcm.subscribeFunction(pose_channel, &on_pose, &h);
+  // CheckedSubscriber: a message that does not decode is skipped, not thrown out of handle().
+  CheckedSubscriber sub(lcm);
+  sub.subscribe<robot_path_t>(opt.channels.controller_path,
+                              [&h](const robot_path_t& m, const std::string& c) { h.path(nullptr, c, &m); });
+  sub.subscribe<pose_xyt_t>(pose_channel, [&h](const pose_xyt_t& m, const std::string& c) { h.pose(nullptr, c, &m); });
   if (opt.clock == ControllerClock::kSync) {
-    lcm.subscribeFunction(opt.channels.odometry, &on_odometry, &h);
-    lcm.subscribeFunction(opt.channels.timesync, &on_timesync, &h);
+    sub.subscribe<odometry_t>(opt.channels.odometry,
+                              [&h](const odometry_t& m, const std::string& c) { h.odometry(nullptr, c, &m); });
+    sub.subscribe<timestamp_t>(opt.channels.timesync,
+                               [&h](const timestamp_t& m, const std::string& c) { h.timesync(nullptr, c, &m); });
   }
   std::signal(SIGINT, on_controller_signal);
   std::signal(SIGTERM, on_controller_signal);

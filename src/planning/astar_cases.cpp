@@ -30,6 +30,9 @@ std::string where(const std::string& name, int line) { return name + ":" + std::
 
 }  // namespace
 
+// More pairs than any test file needs: a larger count is a corrupt header (and would not fit an int).
+constexpr double kMaxPairs = 1e6;
+
 PosesFile parse_poses(const std::string& text, const std::string& name) {
   PosesFile out;
   std::istringstream in(text);
@@ -46,6 +49,9 @@ PosesFile parse_poses(const std::string& text, const std::string& name) {
       double n = 0.0;
       if (f.size() != 1 || !parse_double(f[0], &n) || n < 0 || n != std::floor(n)) {
         out.problems.push_back(where(name, line_no) + "expected the number of pairs, found '" + line + "'");
+      } else if (n > kMaxPairs) {
+        out.problems.push_back(where(name, line_no) + "pair count " + f[0] + " exceeds the limit of " +
+                               std::to_string(kMaxPairs));
       } else {
         out.declared_count = static_cast<int>(n);
       }

@@ -13,6 +13,7 @@
 #include <lcmtypes/robot_path_t.hpp>
 
 #include "common/lcm_convert.hpp"
+#include "common/lcm_subscribe.hpp"
 #include "common/time_utils.hpp"
 #include "planning/exploration_status_msg.hpp"
 #include "planning/path_msg.hpp"
@@ -87,12 +88,6 @@ struct ExploreHandler {
   }
 };
 
-void map_cb(const lcm::ReceiveBuffer*, const std::string&, const occupancy_grid_t* m, ExploreHandler* h) {
-  h->on_map(*m);
-}
-void pose_cb(const lcm::ReceiveBuffer*, const std::string&, const pose_xyt_t* m, ExploreHandler* h) {
-  h->on_pose(*m);
-}
 
 }  // namespace
 
@@ -113,9 +108,10 @@ int run_exploration_live(const std::string& lcm_url, const ExplorationRunOptions
   h.planner = &planner;
   h.ex = &ex;
   const ChannelNames& ch = opt.channels;
-  // subscribeFunction (plain function pointers), as lcm_motion_planner.cpp: avoids UBSan's false positive.
-  lcm.subscribeFunction(ch.slam_map, &map_cb, &h);
-  lcm.subscribeFunction(ch.slam_pose, &pose_cb, &h);
+  // CheckedSubscriber: a message that does not decode is skipped, not thrown out of handle().
+  CheckedSubscriber sub(lcm);
+  sub.subscribe<occupancy_grid_t>(ch.slam_map, [&h](const occupancy_grid_t& m, const std::string&) { h.on_map(m); });
+  sub.subscribe<pose_xyt_t>(ch.slam_pose, [&h](const pose_xyt_t& m, const std::string&) { h.on_pose(m); });
   g_stop = false;
   std::signal(SIGINT, on_explore_signal);
   std::signal(SIGTERM, on_explore_signal);

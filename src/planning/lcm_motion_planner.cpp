@@ -11,6 +11,7 @@
 #include <lcmtypes/robot_path_t.hpp>
 
 #include "common/lcm_convert.hpp"
+#include "common/lcm_subscribe.hpp"
 #include "common/time_utils.hpp"
 #include "planning/path_msg.hpp"
 #include "slam/occupancy_grid_msg.hpp"
@@ -74,16 +75,6 @@ struct Handler {
   }
 };
 
-void on_map(const lcm::ReceiveBuffer* rb, const std::string& channel, const occupancy_grid_t* m, Handler* h) {
-  h->map(rb, channel, m);
-}
-void on_pose(const lcm::ReceiveBuffer* rb, const std::string& channel, const pose_xyt_t* m, Handler* h) {
-  h->pose(rb, channel, m);
-}
-void on_goal(const lcm::ReceiveBuffer* rb, const std::string& channel, const pose_xyt_t* m, Handler* h) {
-  h->goal(rb, channel, m);
-}
-
 }  // namespace
 
 int run_motion_planner_live(const std::string& lcm_url, const MotionPlannerRunOptions& opt,
@@ -97,11 +88,11 @@ int run_motion_planner_live(const std::string& lcm_url, const MotionPlannerRunOp
   Handler h{&lcm, &opt, &planner, {}, 0};
   if (opt.goal) planner.set_goal(*opt.goal);
   const ChannelNames& ch = opt.channels;
-  // subscribeFunction (plain function pointers): GCC's UBSan flags LCM's member-pointer dispatch in
-  // subscribe() (a false positive that would fail the sanitizer run).
-  lcm.subscribeFunction(ch.slam_map, &on_map, &h);
-  lcm.subscribeFunction(ch.slam_pose, &on_pose, &h);
-  lcm.subscribeFunction(ch.goal, &on_goal, &h);
+  // CheckedSubscriber: a message that does not decode is skipped, not thrown out of handle().
+  CheckedSubscriber sub(lcm);
+  sub.subscribe<occupancy_grid_t>(ch.slam_map, [&h](const occupancy_grid_t& m, const std::string& c) { h.map(nullptr, c, &m); });
+  sub.subscribe<pose_xyt_t>(ch.slam_pose, [&h](const pose_xyt_t& m, const std::string& c) { h.pose(nullptr, c, &m); });
+  sub.subscribe<pose_xyt_t>(ch.goal, [&h](const pose_xyt_t& m, const std::string& c) { h.goal(nullptr, c, &m); });
   g_stop = false;
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
@@ -111,6 +102,7 @@ int run_motion_planner_live(const std::string& lcm_url, const MotionPlannerRunOp
   const double t0 = monotonic_seconds();
   while (!g_stop) {
     if (lcm.handleTimeout(100) < 0) {
+      if (g_stop) break;  // a signal interrupted the wait: a clean stop, not a failure
       std::cerr << "motion_planner: LCM receive failed\n";
       return 1;
     }
