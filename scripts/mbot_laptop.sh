@@ -5,7 +5,7 @@
 #   scripts/mbot_laptop.sh [--lcm-url URL] [--build DIR] [--goal-mode] [--no-gui]
 #
 # --lcm-url: default udpm://239.255.76.67:7667?ttl=0 (this host only); on one network with the robot pass
-#   'udpm://239.255.76.67:7667?ttl=1' on both sides. --goal-mode: motion_planner plans to goals clicked in botgui
+#   a URL whose ttl is 1 on both sides (see the README). --goal-mode: motion_planner plans to goals clicked in botgui
 #   instead of exploring. --no-gui: no viewer (e.g. over ssh).
 set -u
 here="$(cd "$(dirname "$0")/.." && pwd)"

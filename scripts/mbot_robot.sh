@@ -5,7 +5,7 @@
 #   scripts/mbot_robot.sh [--lcm-url URL] [--build DIR] [--mapping-only] [--map FILE.map] [--pose-time-offset S]
 #
 # --lcm-url: default udpm://239.255.76.67:7667?ttl=0 (this host only). Robot and laptop on ONE network:
-#   pass ttl=1 yourself, e.g. --lcm-url 'udpm://239.255.76.67:7667?ttl=1' (on both sides). Across networks
+#   pass a URL whose ttl is 1 yourself (on both sides; see the README). Across networks
 #   use bot-lcm-tunnel (see the README section "Running on the Mbot").
 # --map FILE.map: localization only on a known map instead of full SLAM.
 # --pose-time-offset: the controller's offset of SLAM_POSE times (default 0.2 s: a real lidar driver stamps
