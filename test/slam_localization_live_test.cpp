@@ -14,6 +14,8 @@
 
 #include <lcm/lcm-cpp.hpp>
 
+#include "test_process.hpp"
+
 #include "common/lcm_subscribe.hpp"
 #include <fstream>
 
@@ -26,31 +28,6 @@ namespace fs = std::filesystem;
 
 namespace {
 constexpr const char* kUrl = "udpm://239.255.76.67:7770?ttl=0";
-
-pid_t spawn(const std::vector<std::string>& args) {
-  const pid_t pid = fork();
-  if (pid == 0) {
-    std::vector<char*> argv;
-    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    execv(argv[0], argv.data());
-    _exit(127);
-  }
-  return pid;
-}
-
-// Waits for a child up to timeout_s; returns its exit status, or -1 (and kills it) on timeout.
-int wait_for(pid_t pid, double timeout_s) {
-  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-  while (std::chrono::steady_clock::now() < end) {
-    int status = 0;
-    if (waitpid(pid, &status, WNOHANG) == pid) return WIFEXITED(status) ? WEXITSTATUS(status) : 128;
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  kill(pid, SIGKILL);
-  waitpid(pid, nullptr, 0);
-  return -1;
-}
 
 void run_live(const std::vector<std::string>& mode_args, const std::string& name, double max_mean_m) {
   const std::string log = BOTLAB_DATA_DIR "/drive_square_10mx10m_5cm.log";
@@ -71,16 +48,16 @@ void run_live(const std::vector<std::string>& mode_args, const std::string& name
   fs::remove_all(dir);
   std::vector<std::string> args = {SLAM_MAIN_PATH, "--lcm-url", kUrl, "--out", dir, "--quiet"};
   args.insert(args.end(), mode_args.begin(), mode_args.end());
-  const pid_t slam = spawn(args);
-  ASSERT_GT(slam, 0);
+  botlab_test::ChildProcess slam(args, {});
+  ASSERT_TRUE(slam.started());
   std::this_thread::sleep_for(std::chrono::milliseconds(700));  // let it subscribe
-  const pid_t player = spawn({"/usr/bin/lcm-logplayer", "--speed=8", "--regexp=^(LIDAR|ODOMETRY|TRUE_POSE)$",
-                              std::string("--lcm-url=") + kUrl, log});
-  ASSERT_GT(player, 0);
-  EXPECT_EQ(wait_for(player, 60.0), 0) << "lcm-logplayer";
+  botlab_test::ChildProcess player({"/usr/bin/lcm-logplayer", "--speed=8", "--regexp=^(LIDAR|ODOMETRY|TRUE_POSE)$",
+                              std::string("--lcm-url=") + kUrl, log}, {});
+  ASSERT_TRUE(player.started());
+  EXPECT_EQ(player.wait_for(std::chrono::seconds(60)), 0) << "lcm-logplayer";
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
-  kill(slam, SIGINT);
-  EXPECT_EQ(wait_for(slam, 20.0), 0) << "slam_main after SIGINT";
+  slam.signal(SIGINT);
+  EXPECT_EQ(slam.wait_for(std::chrono::seconds(20)), 0) << "slam_main after SIGINT";
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
   stop = true;
   rx.join();
