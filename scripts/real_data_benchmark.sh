@@ -1,12 +1,16 @@
 #!/usr/bin/env bash
 # Localization and full SLAM on real data (issues 4 and 5), printed as tables:
 #  (a) the real Mbot log ../shared/botlab/logs/sweep_drive_square_10mx10m_5cm.log (its own ODOMETRY):
-#      localization on the course map maps/drive_square_10mx10m_5cm.map and full SLAM, against the
-#      motion-capture TRUE_POSE (start aligned), plain and, as a separate diagnostic, with truth read
-#      later by a time offset (the lag evidence: raw odometry's heading error against the offset).
+#      localization on the course map maps/drive_square_10mx10m_5cm.map and full SLAM from scratch,
+#      default settings, against the motion-capture TRUE_POSE: as logged (start aligned, the plain
+#      figure), and as separate rows with the truth corrected from the motion alone (slam_eval): read at
+#      its lag measured against ODOMETRY (and the gyro), re-stamped at its constant frame rate, and its
+#      lag followed in 3 s windows; each start aligned and least-squares aligned (evo_ape -a).
+#      Then seeds 1-5 of the variants tried (scan stamp convention, --refine, mapping after motion,
+#      model parameters, particles).
 #  (b) the corrected Intel Research Lab log (CARMEN) imported with carmen2lcm --odom-noise at two noise
-#      levels x three seeds: full SLAM against the corrected poses (TRUE_POSE) next to odometry's error,
-#      and localization on the map built from the corrected poses (mapping-only on TRUE_POSE).
+#      levels x three seeds: graph SLAM against the corrected poses (TRUE_POSE) next to odometry's error,
+#      and localization on the map built from the corrected poses; runs scripts/intel_noise_benchmark.sh.
 # Usage: scripts/real_data_benchmark.sh [BUILD_DIR (default build)] [WORK_DIR (default out/real_data)]
 set -euo pipefail
 ROOT="$(cd "$(dirname "$0")/.." && pwd)"
@@ -40,18 +44,62 @@ PY
 
 MLOG="$SHARED/botlab/logs/sweep_drive_square_10mx10m_5cm.log"
 MMAP="$SHARED/botlab/maps/drive_square_10mx10m_5cm.map"
-if [[ -f "$MLOG" && -f "$MMAP" ]]; then
-  echo "== (a) real Mbot log: $(basename "$MLOG") vs motion capture (start aligned)"
-  "$SLAM" --localization-only "$MMAP" --log "$MLOG" --out "$WORK/mbot_loc" --no-progress -q
-  "$SLAM" --log "$MLOG" --out "$WORK/mbot_slam" --no-progress -q
-  row "localization (course map)" "$WORK/mbot_loc" "$MLOG" --truth-time-offset 0.3
-  row "full SLAM" "$WORK/mbot_slam" "$MLOG" --truth-time-offset 0.3
-  echo "-- lag evidence: raw ODOMETRY's heading error against TRUE_POSE read later by an offset"
-  for off in 0 0.1 0.2 0.3 0.4 0.5 0.6 0.8; do
-    "$EVAL" "$WORK/mbot_loc" --log "$MLOG" --json --truth-time-offset "$off" | python3 -c "
-import json,sys; j=json.load(sys.stdin); o=j.get('odometry_with_offset', j['odometry']); t=j.get('trajectory_with_offset', j['trajectory'])
-print('   offset %4.1f s: odometry heading mean %5.2f deg, RMSE %5.2f deg | localization mean %5.2f cm' % ($off, o['mean_heading_deg'], o['rmse_heading_deg'], 100*t['mean_m']))"
+# Section (a) rows: the plain figures first, then each correction of the motion-capture truth as its own
+# row (slam_eval --truth-time-offset auto --truth-restamp --truth-follow-drift --best-fit).
+row_a() {  # row_a LABEL DIR
+  "$EVAL" "$2" --log "$MLOG" --json --truth-time-offset auto --truth-restamp --truth-follow-drift --best-fit \
+    > "$2/eval.json"
+  python3 - "$1" "$2/eval.json" <<'PY'
+import json, sys
+j = json.load(open(sys.argv[2]))
+rows = [("as logged", ""), ("at the measured lag %+.3f s" % j["truth_time_offset_s"], "_with_offset"),
+        ("re-stamped at %.2f Hz, lag %+.3f s" % (1 / j["truth_restamp"]["period_s"], j["truth_restamp"]["offset"]["offset_s"]),
+         "_restamped"),
+        ("re-stamped, lag followed in 3 s windows", "_restamped_drift")]
+print(sys.argv[1])
+for name, k in rows:
+    for fit in ("", "_best_fit"):
+        t, o = j["trajectory" + k + fit], j["odometry" + k + fit]
+        print("   truth %-40s %-9s mean %6.2f RMSE %6.2f max %6.2f cm hdg %5.2f deg | odometry mean %6.2f RMSE %6.2f cm" % (
+            name, "best-fit" if fit else "start", 100 * t["mean_m"], 100 * t["rmse_m"], 100 * t["max_m"],
+            t["mean_heading_deg"], 100 * o["mean_m"], 100 * o["rmse_m"]))
+PY
+}
+seeds_a() {  # seeds_a LABEL [slam_main flags]: seeds 1-5, min..max of the start-aligned figures
+  local label="$1"; shift
+  for s in 1 2 3 4 5; do
+    "$SLAM" --log "$MLOG" --out "$WORK/mbot_seed_$s" --no-progress -q --seed "$s" "$@"
+    "$EVAL" "$WORK/mbot_seed_$s" --log "$MLOG" --json --truth-time-offset auto --truth-restamp --truth-follow-drift \
+      > "$WORK/mbot_seed_$s/eval.json"
   done
+  python3 - "$label" "$WORK" <<'PY'
+import json, sys
+J = [json.load(open("%s/mbot_seed_%d/eval.json" % (sys.argv[2], s))) for s in range(1, 6)]
+def rng(k, m):
+    v = [100 * j[k][m] for j in J]; return "%5.2f..%5.2f" % (min(v), max(v))
+print("%-46s seeds 1-5, mean / RMSE (cm): as logged %s / %s | lag %s / %s | re-stamped %s / %s | lag followed %s / %s" % (
+    sys.argv[1], rng("trajectory", "mean_m"), rng("trajectory", "rmse_m"), rng("trajectory_with_offset", "mean_m"),
+    rng("trajectory_with_offset", "rmse_m"), rng("trajectory_restamped", "mean_m"), rng("trajectory_restamped", "rmse_m"),
+    rng("trajectory_restamped_drift", "mean_m"), rng("trajectory_restamped_drift", "rmse_m")))
+PY
+}
+if [[ -f "$MLOG" && -f "$MMAP" ]]; then
+  echo "== (a) real Mbot log: $(basename "$MLOG") vs motion capture (TRUE_POSE)"
+  # Default settings throughout: slam_main detects from the log that LIDAR's utime marks the END of each
+  # revolution (--scan-start-offset auto) and spreads the beams over the period before it.
+  "$SLAM" --localization-only "$MMAP" --log "$MLOG" --out "$WORK/mbot_loc" --no-progress
+  "$SLAM" --log "$MLOG" --out "$WORK/mbot_slam" --no-progress -q
+  "$EVAL" "$WORK/mbot_loc" --log "$MLOG" --truth-time-offset auto --truth-restamp --truth-follow-drift | grep '^#'
+  row_a "localization on the course map (default seed; issue 4 target: mean <= 5 cm)" "$WORK/mbot_loc"
+  row_a "full SLAM from scratch (default seed; issue 5 target: RMSE <= 5 cm)" "$WORK/mbot_slam"
+  seeds_a "localization, default" --localization-only "$MMAP"
+  seeds_a "localization, scans as if stamped at the start" --localization-only "$MMAP" --scan-start-offset 0
+  seeds_a "full SLAM, default"
+  seeds_a "full SLAM, scans as if stamped at the start" --scan-start-offset 0
+  seeds_a "full SLAM, --refine" --refine
+  seeds_a "full SLAM, map after 10 cm / 0.1 rad of motion" --slam-map-min-trans 0.1 --slam-map-min-rot 0.1
+  seeds_a "full SLAM, sigma-hit 0.1, alphas x4" --sigma-hit 0.1 --alpha1 0.04 --alpha2 0.16 --alpha3 0.04 --alpha4 0.004
+  seeds_a "full SLAM, 1000 particles" --num-particles 1000
 else
   echo "== (a) skipped: no $MLOG"
 fi
@@ -59,26 +107,8 @@ fi
 ILOG="$SHARED/datasets/intel-corrected.log.gz"
 if [[ -f "$ILOG" ]]; then
   echo "== (b) Intel Research Lab (corrected log, synthetic odometry noise) vs the corrected poses"
-  # The Intel moves 0.55 m and 0.3 rad between scans (the Mbot: 5 cm): wider action noise, 10 cm
-  # cells, a 10 cm hit spread and scan-to-map refinement.
-  INTEL=(--map-width 80 --map-height 80 --map-resolution 0.1 --sigma-hit 0.1 --alpha1 0.05 --alpha2 0.05
-         --alpha3 0.05 --alpha4 0.05 --particles-every 0 --no-progress -q)
-  "$C2L" "$ILOG" "$WORK/intel_clean.log" > /dev/null 2>&1
-  "$SLAM" --mapping-only --pose-channel TRUE_POSE --log "$WORK/intel_clean.log" --out "$WORK/intel_truth_map" \
-    --map-width 80 --map-height 80 --map-resolution 0.1 --no-progress -q
-  START="$("$BUILD/bin/log2tum" "$WORK/intel_clean.log" "$WORK/intel_truth.tum" --channel TRUE_POSE > /dev/null &&
-           head -1 "$WORK/intel_truth.tum" | python3 -c "import sys,math; v=list(map(float,sys.stdin.read().split())); print(v[1],v[2],2*math.atan2(v[6],v[7]))")"
-  for LEVEL in low:0.01,0.01,0.01,0.01 high:0.05,0.05,0.05,0.05; do
-    for SEED in 1 2 3; do
-      N="intel_${LEVEL%%:*}_$SEED"
-      "$C2L" --odom-noise "${LEVEL#*:}" --seed "$SEED" "$ILOG" "$WORK/$N.log" > /dev/null 2>&1
-      "$SLAM" --log "$WORK/$N.log" --out "$WORK/${N}_slam" --refine "${INTEL[@]}"
-      "$SLAM" --localization-only "$WORK/intel_truth_map/map.map" --initial-pose $START --log "$WORK/$N.log" \
-        --out "$WORK/${N}_loc" "${INTEL[@]}"
-      row "$N (noise ${LEVEL#*:}) SLAM" "$WORK/${N}_slam" "$WORK/$N.log"
-      row "$N localization" "$WORK/${N}_loc" "$WORK/$N.log"
-    done
-  done
+  # graph SLAM (6 runs) and localization on the corrected poses' map (6 runs): scripts/intel_noise_benchmark.sh
+  BOTLAB_SHARED_DIR="$SHARED" "$ROOT/scripts/intel_noise_benchmark.sh" "$BUILD" "$WORK/intel_noise"
 else
   echo "== (b) skipped: no $ILOG"
 fi

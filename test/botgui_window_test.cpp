@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <memory>
 #include <optional>
 #include <string>
 #include <thread>
@@ -16,10 +17,10 @@
 
 #include "botgui/draw.hpp"
 #include "botgui/state_model.hpp"
-#include "botgui_process.hpp"
 #include "botgui_xwd.hpp"
 #include "common/lcm_convert.hpp"
 #include "slam/occupancy_grid_msg.hpp"
+#include "test_process.hpp"
 
 using namespace botlab;
 using namespace botlab::gui;
@@ -47,15 +48,16 @@ OccupancyGrid room_grid() {
 }
 
 // Starts Xvfb on the first free display from 93; returns the display number (-1 if none started).
-int start_xvfb(botlab::test::ProcessGuard* guard) {
+int start_xvfb(std::unique_ptr<botlab_test::ChildProcess>* guard) {
   for (int n = 93; n < 140; ++n) {
     if (exists("/tmp/.X" + std::to_string(n) + "-lock") || exists("/tmp/.X11-unix/X" + std::to_string(n))) continue;
-    const pid_t pid = botlab::test::spawn_process(
-        {"/usr/bin/Xvfb", ":" + std::to_string(n), "-screen", "0", "1024x768x24", "-nolisten", "tcp"}, {},
-        temp("xvfb.log"));
-    for (int i = 0; i < 100 && botlab::test::process_running(pid); ++i) {
+    auto xvfb = std::make_unique<botlab_test::ChildProcess>(
+        std::vector<std::string>{"/usr/bin/Xvfb", ":" + std::to_string(n), "-screen", "0", "1024x768x24", "-nolisten",
+                                 "tcp"},
+        std::vector<std::string>{}, temp("xvfb.log"));
+    for (int i = 0; i < 100 && xvfb->alive(); ++i) {
       if (exists("/tmp/.X11-unix/X" + std::to_string(n))) {
-        guard->pid = pid;
+        *guard = std::move(xvfb);
         // The socket appears before the server takes clients: wait until xdpyinfo gets an answer.
         const std::string probe = "xdpyinfo -display :" + std::to_string(n) + " >/dev/null 2>&1";
         for (int k = 0; k < 50 && std::system(probe.c_str()) != 0; ++k) std::this_thread::sleep_for(100ms);
@@ -63,7 +65,7 @@ int start_xvfb(botlab::test::ProcessGuard* guard) {
       }
       std::this_thread::sleep_for(50ms);
     }
-    botlab::test::stop_process(pid);  // lost a race for this display: try the next
+    xvfb->stop();  // lost a race for this display: try the next
   }
   return -1;
 }
@@ -86,16 +88,17 @@ TEST(BotguiWindow, ScreenshotShowsThePublishedMapAndPoseAndARightClickSendsAGoal
   const std::string xwd = tool("xwd"), xdotool = tool("xdotool");
   if (!exists("/usr/bin/Xvfb") || xwd.empty()) GTEST_SKIP() << "needs Xvfb and xwd (scripts/setup.sh installs them)";
   ASSERT_TRUE(exists(kBotgui));
-  botlab::test::ProcessGuard xvfb, viewer;
+  std::unique_ptr<botlab_test::ChildProcess> xvfb, viewer;  // ended (by pid) however the test ends
   const int display = start_xvfb(&xvfb);
   ASSERT_GE(display, 0) << "could not start Xvfb";
   const std::string disp = ":" + std::to_string(display);
   const std::string runtime = ::testing::TempDir() + "/botgui_window_xdg";
   ::mkdir(runtime.c_str(), 0700);
-  viewer.pid = botlab::test::spawn_process(
-      {kBotgui, "--lcm-url", kUrl, "--width", std::to_string(kWidth)},
-      {"DISPLAY=" + disp, "XDG_RUNTIME_DIR=" + runtime, "ASAN_OPTIONS=detect_leaks=0"}, temp("botgui.log"));
-  ASSERT_GT(viewer.pid, 0);
+  viewer = std::make_unique<botlab_test::ChildProcess>(
+      std::vector<std::string>{kBotgui, "--lcm-url", kUrl, "--width", std::to_string(kWidth)},
+      std::vector<std::string>{"DISPLAY=" + disp, "XDG_RUNTIME_DIR=" + runtime, "ASAN_OPTIONS=detect_leaks=0"},
+      temp("botgui.log"));
+  ASSERT_TRUE(viewer->started());
 
   lcm::LCM lcm(kUrl);
   ASSERT_TRUE(lcm.good());
@@ -119,7 +122,7 @@ TEST(BotguiWindow, ScreenshotShowsThePublishedMapAndPoseAndARightClickSendsAGoal
   int blue = 0, step = 0;
   cv::Mat img;
   while (!shown && std::chrono::steady_clock::now() < deadline) {
-    ASSERT_TRUE(botlab::test::process_running(viewer.pid)) << "botgui exited; see " << temp("botgui.log");
+    ASSERT_TRUE(viewer->alive()) << "botgui exited; see " << temp("botgui.log");
     lcm.publish("SLAM_MAP", &map_msg);
     for (int k = 0; k < 5; ++k, ++step) {
       const double x = -1.0 + 0.02 * (step % 100);

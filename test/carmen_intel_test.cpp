@@ -1,5 +1,6 @@
 // The CARMEN import of the Intel Research Lab log (../shared/datasets/intel-corrected.log.gz): the
-// counts DATA.md gives, and one scan decoded with the botlab convention.
+// counts DATA.md gives, one scan decoded with the botlab convention, and graph SLAM on the import with
+// synthetic odometry noise beating that odometry (issue 5).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -12,6 +13,7 @@
 #include "common/lcm_log.hpp"
 #include "common/time_utils.hpp"
 #include "common/tum.hpp"
+#include "slam/trajectory_metrics.hpp"
 #include "test_process.hpp"
 
 using namespace botlab;
@@ -110,4 +112,34 @@ TEST(Carmen2lcm, ReportsBadLinesWithFileAndLine) {
   EXPECT_EQ(run_command(bin_path("carmen2lcm") + " --strict " + in + " " + out).status, 1);
   EXPECT_EQ(run_command(bin_path("carmen2lcm") + " /nonexistent.log.gz " + out).status, 1);
   EXPECT_EQ(run_command(bin_path("carmen2lcm") + " --odom-noise 1,2 " + in + " " + out).status, 1);
+}
+
+// "The Intel import run completes and beats odometry": the import with low synthetic odometry noise
+// (scripts/intel_noise_benchmark.sh's "low" level, seed 1), graph_slam over its first 300 scans (a
+// third of the log, with loops: ~3 s in Release), scored like slam_eval (start aligned) against the
+// corrected poses. Issue 5's target: RMSE at least 5x smaller than odometry's (the full benchmark
+// gets 60-190x at this level; the high level does not meet it, see the README).
+TEST(CarmenIntel, GraphSlamOnNoisyImportBeatsOdometry) {
+  const std::string in = shared_path("datasets/intel-corrected.log.gz");
+  if (!file_exists(in)) GTEST_SKIP() << in << " not present";
+  const std::string log = ::testing::TempDir() + "/intel_noisy.log", out = ::testing::TempDir() + "/intel_graph";
+  ASSERT_EQ(run_command(bin_path("carmen2lcm") + " --odom-noise 0.01,0.01,0.01,0.01 --seed 1 " + in + " " + log).status, 0);
+  const CommandResult r = run_command(bin_path("graph_slam") + " --log " + log + " --out " + out + " --max-scans 300");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("300 scans"), std::string::npos) << r.output;
+  const std::vector<TimedPose> est = read_tum(out + "/trajectory.tum");
+  ASSERT_EQ(est.size(), 300u);
+  const Imported im = read_import(log);
+  const TrajectoryErrors slam = trajectory_errors(est, im.truth);
+  std::vector<TimedPose> odom_at_scans(im.odom.begin(), im.odom.begin() + 300);  // odometry is stamped per scan
+  const TrajectoryErrors odom = trajectory_errors(odom_at_scans, im.truth);
+  ASSERT_EQ(slam.stats.count, 300);
+  ASSERT_EQ(odom.stats.count, 300);
+  EXPECT_GT(odom.stats.rmse_m, 5.0);  // the noise is real: metres of drift in 300 scans
+  EXPECT_LT(5.0 * slam.stats.rmse_m, odom.stats.rmse_m)
+      << "graph SLAM RMSE " << slam.stats.rmse_m << " m, odometry " << odom.stats.rmse_m << " m";
+  // The outputs slam_eval reads, as slam_main writes them.
+  EXPECT_TRUE(file_exists(out + "/truth.tum"));
+  EXPECT_TRUE(file_exists(out + "/map.map"));
+  EXPECT_TRUE(file_exists(out + "/summary.json"));
 }

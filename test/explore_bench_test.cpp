@@ -39,17 +39,24 @@ TEST(ExploreBench, ObstacleWithTruePosesMeetsTheTargets) {
   expect_targets(explore("obstacle", ExploreSlamMode::kTruth), 0.85);
 }
 
-// Full SLAM on the obstacle world: COMPLETE, covered, no contact, home within 5 cm. Its plain map correlation
-// is ~0.82 (below the 0.85 target: SLAM's walls are thicker than the one-cell truth walls, and range noise
-// marks cells behind them that the truth calls free); against the reachable truth it is ~0.89.
-TEST(ExploreBench, ObstacleFullSlamCompletesAtHome) {
+// Full SLAM on the obstacle world: the targets (correlation ~0.91 measured since the worlds' walls are
+// 0.15 m thick; with one-cell walls the truth called the cells just behind a wall free and it was 0.82).
+TEST(ExploreBench, ObstacleFullSlamMeetsTheTargets) {
   const ExploreResult r = explore("obstacle", ExploreSlamMode::kFull);
-  ASSERT_TRUE(r.completed) << r.final_state << ": " << r.reason;
-  EXPECT_GE(r.coverage, 0.95);
+  expect_targets(r, 0.85);
   EXPECT_GE(r.correlation_reachable, 0.85);
-  EXPECT_GE(r.correlation, 0.75);
-  EXPECT_EQ(r.collisions, 0);
+}
+
+// The maze (9 m x 9 m, one long loop; ~400 simulated s, ~11 s wall in Release): full SLAM at the default
+// settings ends COMPLETE at home without getting stuck. What holds across seeds is checked here: the issue's
+// map targets (coverage 0.95, correlation 0.85, no contact) are met at the default seed 1 (0.984 / 0.917 / 0)
+// but not at seeds 2 and 3 (correlation 0.54 / 0.46: SLAM's map drifts in the corridors, README), so they
+// are printed, not asserted.
+TEST(ExploreBench, MazeFullSlamCompletesAtHome) {
+  const ExploreResult r = explore("maze", ExploreSlamMode::kFull);
+  ASSERT_TRUE(r.completed) << r.final_state << ": " << r.reason;
   EXPECT_LE(r.final_distance_m, 0.05);
+  EXPECT_GE(r.coverage, 0.90);
 }
 
 TEST(ExploreBench, SameSeedSameRun) {

@@ -238,8 +238,8 @@ void stop_slam_main_with(int sig, const std::string& port) {
 
 }  // namespace
 
-TEST(FaultsSurvived, SlamMainStoppedBySigintWritesOutputsAndExitsZero) { stop_slam_main_with(SIGINT, "7790"); }
-TEST(FaultsSurvived, SlamMainStoppedBySigtermWritesOutputsAndExitsZero) { stop_slam_main_with(SIGTERM, "7791"); }
+TEST(FaultsSurvived, SlamMainStoppedBySigintWritesOutputsAndExitsZero) { stop_slam_main_with(SIGINT, "7800"); }
+TEST(FaultsSurvived, SlamMainStoppedBySigtermWritesOutputsAndExitsZero) { stop_slam_main_with(SIGTERM, "7801"); }
 
 namespace {
 

@@ -1,5 +1,5 @@
-// Bad input gets a clear error and nothing is lost (issue 9, item 1): map files, LCM logs and lidar
-// messages, each case through the project's one reader / entry check.
+// Bad input gets a clear error and nothing is lost (issue 9, item 1): map files, LCM logs, lidar
+// messages and gzipped CARMEN files, each case through the project's one reader / entry check.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -13,12 +13,14 @@
 
 #include <lcmtypes/lidar_t.hpp>
 #include <lcmtypes/pose_xyt_t.hpp>
+#include <zlib.h>
 
 #include "common/lcm_convert.hpp"
 #include "common/lcm_decode.hpp"
 #include "common/lcm_log.hpp"
 #include "slam/map_file.hpp"
 #include "slam/occupancy_grid_msg.hpp"
+#include "tools/gzip_lines.hpp"
 
 using namespace botlab;
 
@@ -462,4 +464,44 @@ TEST(GridMessageInput, UnusableCellSizesAreRefused) {
   m.origin_x = std::numeric_limits<float>::infinity();
   EXPECT_FALSE(grid_from_msg(m, &g, &err));
   EXPECT_TRUE(contains(err, "origin")) << err;
+}
+
+// CARMEN files come gzipped (intel-corrected.log.gz): bytes corrupted inside the compressed stream end
+// the read with an error naming the file and the line reached (the importer then fails instead of
+// writing a partial log). The lines before the damage come out intact. gzip can only notice corruption
+// at an invalid code or at the CRC check at the end of the stream, so the lines decompressed between the
+// damage and that point may be garbage: the error is what tells the caller not to use them. Truncation
+// is tested beside the reader (GzipLineReader).
+TEST(CarmenInput, CorruptGzipBytesEndTheReadWithAnErrorNamingTheFile) {
+  const int n = 20000;
+  std::string text;
+  for (int i = 0; i < n; ++i) text += "ODOM " + std::to_string(i) + " 0 0 0 0 0 " + std::to_string(i) + " h 1\n";
+  const std::string gz = temp_path("corrupt.clf.gz");
+  gzFile f = gzopen(gz.c_str(), "wb");
+  ASSERT_NE(f, nullptr);
+  gzwrite(f, text.data(), static_cast<unsigned>(text.size()));
+  gzclose(f);
+  std::string bytes = read_bytes(gz);
+  ASSERT_GT(bytes.size(), 1000u);
+  for (std::size_t i = bytes.size() / 2; i < bytes.size() / 2 + 64; ++i) bytes[i] = static_cast<char>(bytes[i] ^ 0x5a);
+  write_bytes(gz, bytes);
+  GzipLineReader r(gz);
+  std::string line;
+  long lines = 0, intact = 0;
+  bool error = false;
+  try {
+    while (r.next(&line)) {
+      if (intact == lines && line.rfind("ODOM " + std::to_string(lines) + " ", 0) == 0) ++intact;
+      ++lines;
+    }
+  } catch (const std::runtime_error& e) {
+    error = true;
+    EXPECT_NE(std::string(e.what()).find(gz + ":"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("gzip"), std::string::npos) << e.what();
+  }
+  std::printf("corrupt gzip: %ld lines read before the error, the first %ld intact (of %d written)\n", lines,
+              intact, n);
+  EXPECT_TRUE(error) << "corrupt gzip bytes read as " << lines << " lines without an error";
+  EXPECT_GT(intact, n / 4) << "the lines before the damage";
+  EXPECT_LT(intact, n);
 }

@@ -1,6 +1,7 @@
 // The failure modes users of peer systems report (issue 9, item 6) that the exploration tests do not
 // already cover (those cover: unreachable gap retired, goal not switching, goal not inside an obstacle,
 // start in an obstacle margin):
+//   - a frontier goal inside the robot (set aside, not chased forever), and no frontier left at the end;
 //   - paths through unknown space when unknown is blocked (A* and the motion planner's pruned path);
 //   - localization that diverges after re-initialisation near the truth;
 //   - pose jumps during turns in place;
@@ -12,6 +13,9 @@
 #include <gtest/gtest.h>
 
 #include "planning/astar.hpp"
+#include "planning/exploration.hpp"
+#include "planning/exploration_test_util.hpp"
+#include "planning/frontiers.hpp"
 #include "planning/motion_planner.hpp"
 #include "reliability_sim.hpp"
 #include "slam/map_metrics.hpp"
@@ -229,4 +233,94 @@ TEST(FailureModes, QualityTellsThatLocalizationIsLost) {
   ASSERT_GT(kidnapped, 10);
   EXPECT_EQ(tracking_lost, 0);
   EXPECT_GE(kidnapped_lost, kidnapped * 9 / 10);
+}
+
+// A frontier goal inside the robot: the robot starts right beside a patch its sensor never maps (a black
+// carpet, a glass table), so the patch's frontier is beside the robot and its goal (kept clear of the
+// unknown) falls within the robot's own footprint. Chasing it would "reach" it at once, forever
+// (explore_lite's reported loop). The exploration sets it aside, returns home and completes, and when it
+// completes no frontier with a goal is left that was not set aside. No goal it targets is inside an
+// obstacle or the unknown.
+TEST(FailureModes, FrontierGoalInsideTheRobotIsSetAsideNotChasedForever) {
+  // A 1.9 m x 1.6 m room around the start on a 5 cm grid (all of it in the sensor's 2 m range); the patch
+  // at |x| < 0.3, y > 0.15 against the top wall: its frontier's middle is 0.125 m from the robot.
+  GridGeometry g{-0.75, -1.0, 0.05, 50, 40};
+  test::TruthWorld world;
+  world.truth = OccupancyGrid(g);
+  for (int y = 0; y < g.height; ++y)
+    for (int x = 0; x < g.width; ++x) {
+      const double wx = g.cell_center_x(x), wy = g.cell_center_y(y);
+      const bool wall = wx < -0.45 || wx > 1.45 || wy < -0.8 || wy > 0.8;
+      world.truth(x, y) = wall ? test::kWallLogOdds : test::kFreeLogOdds;
+    }
+  const auto in_patch = [](double x, double y) { return std::fabs(x) < 0.3 && y > 0.15 && y < 0.8; };
+  // Within 0.1 m of the patch (frontier cells are the free cells beside it).
+  const auto near_patch = [](double x, double y) { return std::fabs(x) < 0.4 && y > 0.05 && y < 0.8; };
+  const auto sense = [&](const Pose2D& pose, OccupancyGrid* map) {
+    world.reveal(pose, map);
+    for (int y = 0; y < g.height; ++y)
+      for (int x = 0; x < g.width; ++x)
+        if (in_patch(g.cell_center_x(x), g.cell_center_y(y))) (*map)(x, y) = 0;
+  };
+  ExplorationParams ep;
+  Exploration ex(ep, [](const Pose2D& s, const Pose2D& goal, const OccupancyGrid& m) {
+    return test::grid_planner(s, goal, m);
+  });
+  OccupancyGrid map(g);
+  Pose2D pose;
+  sense(pose, &map);
+  // The premise: the patch's frontier has its goal within the robot's radius of the robot.
+  const FrontierSet fs0 = find_frontiers(map, pose, FrontierParams{});
+  bool goal_in_robot = false;
+  for (const Frontier& f : fs0.frontiers) {
+    std::printf("frontier middle (%.2f, %.2f) %zu cells, goal %d (%.2f, %.2f)\n", f.middle_x, f.middle_y,
+                f.cells.size(), f.has_goal, f.goal_x, f.goal_y);
+  }
+  for (const Frontier& f : fs0.frontiers)
+    goal_in_robot |= f.has_goal && near_patch(f.middle_x, f.middle_y) &&
+                     std::hypot(f.goal_x - pose.x, f.goal_y - pose.y) <= FrontierParams{}.robot_radius_m;
+  ASSERT_TRUE(goal_in_robot) << "the test's premise: a frontier goal inside the robot";
+
+  DistanceFieldParams dp;
+  dp.unknown_is_obstacle = true;
+  test::Follower follower;
+  const int64_t t0 = 1'000'000'000;
+  int targets_checked = 0;
+  double t = 0.0;
+  for (; t <= 300.0 && !ex.finished(); t += 0.1) {
+    pose = follower.step(pose, 0.04);
+    sense(pose, &map);
+    const ExplorationStep s = ex.update(t0 + static_cast<int64_t>(t * 1e6), &pose, &map);
+    if (s.publish_path) follower.set_path(s.path);
+    for (const std::string& e : s.events) std::printf("%5.1f s  %s\n", t, e.c_str());
+    if (ex.has_goal() && ex.state() == ExplorationState::kExploringMap) {
+      // Never a goal inside an obstacle (or the unknown): free, and clear of both by the robot's radius.
+      const DistanceField dist(map, dp);
+      const CellIndex c = g.world_to_cell(ex.goal().x, ex.goal().y);
+      ASSERT_TRUE(g.contains(c));
+      EXPECT_LT(map(c.x, c.y), 0) << "goal (" << ex.goal().x << ", " << ex.goal().y << ")";
+      EXPECT_GE(dist(c.x, c.y), FrontierParams{}.robot_radius_m - 1e-9);
+      ++targets_checked;
+    }
+  }
+  ASSERT_EQ(ex.state(), ExplorationState::kCompleted) << ex.status().reason << " after " << t << " s";
+  EXPECT_LT(t, 120.0) << "the goal inside the robot should be set aside quickly, not chased";
+  bool patch_set_aside = false;
+  for (const SetAsideGoal& a : ex.set_aside()) {
+    patch_set_aside |= near_patch(a.frontier_x, a.frontier_y);
+    EXPECT_LE(a.attempts, ep.max_attempts);
+  }
+  EXPECT_TRUE(patch_set_aside);
+  // Exploration does not stop with frontiers left: every frontier that still has a goal was set aside.
+  const FrontierSet fs = find_frontiers(map, pose, FrontierParams{});
+  for (const Frontier& f : fs.frontiers) {
+    if (!f.has_goal) continue;
+    bool aside = false;
+    for (const SetAsideGoal& a : ex.set_aside())
+      aside |= std::hypot(a.goal_x - f.goal_x, a.goal_y - f.goal_y) <= ep.blacklist_radius_m ||
+               std::hypot(a.frontier_x - f.middle_x, a.frontier_y - f.middle_y) <= ep.blacklist_radius_m;
+    EXPECT_TRUE(aside) << "frontier at (" << f.middle_x << ", " << f.middle_y << ") left unexplored";
+  }
+  std::printf("completed after %.1f s, %zu goals set aside, %d target checks\n", t, ex.set_aside().size(),
+              targets_checked);
 }

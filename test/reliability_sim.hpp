@@ -5,6 +5,7 @@
 // The caller decides what happens to each scan (drop it, cut the odometry, kidnap the filter).
 #include <cmath>
 #include <deque>
+#include <functional>
 #include <optional>
 #include <string>
 
@@ -43,6 +44,13 @@ class SimRun {
     odom_gap_to_ = to;
   }
 
+  // Every odometry message delivered (those already buffered first), e.g. to feed a SlamSystem.
+  void set_odometry_sink(std::function<void(const botlab::TimedPose&)> sink) {
+    odom_sink_ = std::move(sink);
+    if (odom_sink_)
+      for (const botlab::TimedPose& tp : odom_.poses()) odom_sink_(tp);
+  }
+
   // The next completed scan, or false when the route is done (or failed).
   bool next(botlab::SimScan* out) {
     while (pending_.empty()) {
@@ -62,7 +70,10 @@ class SimRun {
       sim_.step(params_.control_dt_s);
       botlab::SimOutputs o = sim_.take_outputs();
       for (const botlab::TimedPose& tp : o.odometry)
-        if (tp.utime < odom_gap_from_ || tp.utime >= odom_gap_to_) odom_.add(tp);
+        if (tp.utime < odom_gap_from_ || tp.utime >= odom_gap_to_) {
+          odom_.add(tp);
+          if (odom_sink_) odom_sink_(tp);
+        }
       for (botlab::SimScan& s : o.scans) pending_.push_back(std::move(s));
       odom_.drop_before(sim_.utime() - 5'000'000);
     }
@@ -88,6 +99,7 @@ class SimRun {
   botlab::RouteDriver driver_;
   botlab::PoseBuffer odom_;
   std::deque<botlab::SimScan> pending_;
+  std::function<void(const botlab::TimedPose&)> odom_sink_;
   int64_t odom_gap_from_ = 0, odom_gap_to_ = 0;
   bool done_ = false, failed_ = false;
   int laps_ = 0;

@@ -1,6 +1,7 @@
-// A short soak (issue 9, item 5): 2 simulated minutes of the obstacle-arena circuit, repeated, with
-// MCL and mapping from the estimates. The localization error stays within the targets every minute and
-// the memory does not grow from minute 1 to minute 2. The 30-minute run is scripts/soak.sh.
+// Short soaks (issue 9, item 5): 2 simulated minutes of the obstacle-arena circuit, repeated, once with
+// MCL (and mapping from the estimates) and once with full SLAM (SlamSystem building its own map). The
+// localization error stays within issue 4's targets every minute and the memory does not grow from
+// minute 1 to minute 2. The 30-minute runs are scripts/soak.sh (both modes).
 #include <cstdio>
 
 #include <gtest/gtest.h>
@@ -9,8 +10,11 @@
 
 using namespace botlab_test;
 
-TEST(Soak, TwoSimulatedMinutesStayWithinTheTargetsWithoutMemoryGrowth) {
+namespace {
+
+void check_short_soak(SoakMode mode, double min_correlation) {
   SoakParams p;
+  p.mode = mode;
   p.minutes = 2.0;
   p.memory_at_minutes = {1.0, 2.0};
   const SoakReport r = run_soak(p, [](const SoakMinute& m) {
@@ -20,15 +24,18 @@ TEST(Soak, TwoSimulatedMinutesStayWithinTheTargetsWithoutMemoryGrowth) {
   ASSERT_FALSE(r.route_failed);
   ASSERT_EQ(r.minutes.size(), 2u);
   ASSERT_GE(r.laps, 1) << "the route should have been repeated at least once in 2 minutes";
-  std::printf("%d scans, %d laps: error mean %.4f m, max %.4f m; %d scans lost; map correlation %.3f\n", r.scans,
-              r.laps, r.mean_error_m, r.max_error_m, r.lost_scans, r.map_correlation);
+  std::printf("%s: %d scans, %d laps: error mean %.4f m, max %.4f m; %d scans lost; map correlation %.3f\n",
+              soak_mode_name(mode), r.scans, r.laps, r.mean_error_m, r.max_error_m, r.lost_scans, r.map_correlation);
   for (const SoakMinute& m : r.minutes) {
     EXPECT_GT(m.scans, 250) << "minute " << m.minute;
     EXPECT_LE(m.mean_error_m, 0.03) << "minute " << m.minute;
     EXPECT_LE(m.max_error_m, 0.10) << "minute " << m.minute;
   }
   EXPECT_EQ(r.lost_scans, 0);
-  EXPECT_GE(r.map_correlation, 0.8);
+  EXPECT_GE(r.map_correlation, min_correlation);
+  if (mode == SoakMode::kFullSlam) {
+    EXPECT_GT(r.scans_mapped, 300);
+  }
   ASSERT_EQ(r.memory.size(), 2u);
   for (const SoakMemory& m : r.memory)
     std::printf("minute %.0f: VmHWM %ld kB, VmRSS %ld kB\n", m.minute, m.vm_hwm_kb, m.vm_rss_kb);
@@ -40,4 +47,14 @@ TEST(Soak, TwoSimulatedMinutesStayWithinTheTargetsWithoutMemoryGrowth) {
     EXPECT_LE(r.memory[1].vm_hwm_kb - r.memory[0].vm_hwm_kb, 2048) << "kB grown";
   }
 #endif
+}
+
+}  // namespace
+
+TEST(Soak, LocalizationTwoSimulatedMinutesStayWithinTheTargetsWithoutMemoryGrowth) {
+  check_short_soak(SoakMode::kLocalization, 0.8);
+}
+
+TEST(Soak, FullSlamTwoSimulatedMinutesStayWithinTheTargetsWithoutMemoryGrowth) {
+  check_short_soak(SoakMode::kFullSlam, 0.8);
 }

@@ -1,6 +1,7 @@
 #pragma once
 // Running the project's executables and LCM's tools from integration tests: bounded waits, and only
 // the processes a test started are ever signalled (by pid).
+#include <fcntl.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -11,6 +12,8 @@
 #include <string>
 #include <thread>
 #include <vector>
+
+extern char** environ;
 
 namespace botlab_test {
 
@@ -35,36 +38,61 @@ inline CommandResult run_command(const std::string& cmd, bool merge_stderr = tru
   return r;
 }
 
-// A child process started with fork/execve with extra environment variables; killed (SIGKILL, by its
-// pid) and reaped when the object goes out of scope while it still runs.
+// A child process started with fork/execve: the current environment plus extra "NAME=value" entries
+// (which override), its stdout and stderr to output_path (/dev/null when empty). Everything the child
+// needs is prepared before fork(), so the child only redirects and execs (nothing that could deadlock on
+// a lock another thread held at the fork). Ended by its pid only: stop() sends SIGTERM and, after the
+// grace time, SIGKILL; going out of scope while it runs does the same with a 2 s grace.
 class ChildProcess {
  public:
-  ChildProcess(const std::vector<std::string>& argv, const std::vector<std::string>& extra_env) {
+  explicit ChildProcess(const std::vector<std::string>& argv, const std::vector<std::string>& extra_env = {},
+                        const std::string& output_path = "") {
+    std::vector<std::string> env;
+    for (char** e = environ; *e != nullptr; ++e) {
+      const std::string kv = *e;
+      bool overridden = false;
+      for (const auto& x : extra_env) overridden |= kv.compare(0, kv.find('=') + 1, x, 0, x.find('=') + 1) == 0;
+      if (!overridden) env.push_back(kv);
+    }
+    env.insert(env.end(), extra_env.begin(), extra_env.end());
+    std::vector<char*> args, envp;
+    for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+    args.push_back(nullptr);
+    for (const auto& e : env) envp.push_back(const_cast<char*>(e.c_str()));
+    envp.push_back(nullptr);
+    const std::string out = output_path.empty() ? "/dev/null" : output_path;
+    const int fd = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (argv.empty() || fd < 0) {
+      if (fd >= 0) ::close(fd);
+      return;
+    }
     pid_ = ::fork();
     if (pid_ == 0) {
-      for (const auto& e : extra_env) ::putenv(const_cast<char*>(e.c_str()));
-      std::vector<char*> args;
-      for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-      args.push_back(nullptr);
-      // Quiet children: their output is not the test's.
-      std::FILE* devnull = std::fopen("/dev/null", "w");
-      if (devnull != nullptr) {
-        ::dup2(fileno(devnull), 1);
-        ::dup2(fileno(devnull), 2);
-      }
-      ::execv(args[0], args.data());
+      ::dup2(fd, STDOUT_FILENO);
+      ::dup2(fd, STDERR_FILENO);
+      ::execve(args[0], args.data(), envp.data());
       ::_exit(127);
     }
+    ::close(fd);
   }
-  ~ChildProcess() {
-    if (running()) {
-      ::kill(pid_, SIGKILL);
-      int st;
-      ::waitpid(pid_, &st, 0);
-    }
-  }
+  ~ChildProcess() { stop(std::chrono::milliseconds(2000)); }
   ChildProcess(const ChildProcess&) = delete;
   ChildProcess& operator=(const ChildProcess&) = delete;
+
+  // SIGTERM, then SIGKILL when it has not exited within `grace`; reaps it. Returns its exit status.
+  int stop(std::chrono::milliseconds grace = std::chrono::milliseconds(3000)) {
+    if (!running()) return status_;
+    ::kill(pid_, SIGTERM);
+    if (wait_for(grace) >= 0) return status_;
+    ::kill(pid_, SIGKILL);
+    int st = 0;
+    ::waitpid(pid_, &st, 0);
+    exited_ = true;
+    status_ = 128 + SIGKILL;
+    return status_;
+  }
+  // Whether it still runs, checked now (reaps it when it has exited).
+  bool alive() { return wait_for(std::chrono::milliseconds(0)) < 0 && running(); }
 
   bool started() const { return pid_ > 0; }
   bool running() const { return pid_ > 0 && !exited_; }

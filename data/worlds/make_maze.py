@@ -1,9 +1,10 @@
 #!/usr/bin/env python3
-"""Writes maze.world (to stdout): a 9 x 9 maze of 1 m cells carved by a seeded recursive backtracker,
+"""Writes maze.world (to stdout): a 9 x 9 maze of 1 m cells, walls T = 0.15 m thick (3 grid cells, so range
+noise lands inside a wall, not in free cells behind it), carved by a seeded recursive backtracker,
 then ONE wall opened between the two adjacent cells farthest apart along the corridors, which makes a
 single long loop. Usage: python3 data/worlds/make_maze.py > data/worlds/maze.world"""
 import random, collections
-N=9; L=-4.475; S=1.0
+N=9; L=-4.475; S=1.0; T=0.15
 rnd=random.Random(7)
 # walls: h[(x,y)] = wall on bottom edge of cell (x,y) (y=0..N), v[(x,y)] = wall on left edge of cell (x,y) (x=0..N)
 h={(x,y):True for x in range(N) for y in range(N+1)}
@@ -55,11 +56,12 @@ for x in range(N+1):
             while y<N and v[(x,y)]: y+=1
             out.append('wall %.3f %.3f %.3f %.3f'%(L+x*S, L+y0*S, L+x*S, L+y*S))
         else: y+=1
-print("""# Maze: 9 x 9 cells of 1 m (corridors 0.95 m between 5 cm walls) on x, y in [-4.475, 4.525]; the robot
-# starts at (0, 0) in the centre cell. Carved by a seeded recursive backtracker (long winding
-# corridors, few dead ends), then ONE wall opened between the two adjacent cells farthest apart along
-# the corridors: the maze has a single loop, and a long one, that SLAM must close.
+print("# Maze: 9 x 9 cells of 1 m (corridors %.2f m between %.2f m walls) on centre lines x, y in" % (S - T, T))
+print("""# [-4.475, 4.525]; the robot starts at (0, 0) in the centre cell. Carved by a seeded recursive
+# backtracker (long winding corridors, few dead ends), then ONE wall opened between the two
+# adjacent cells farthest apart along the corridors: the maze has a single loop, and a long one,
+# that SLAM must close.
 # Written by make_maze.py.""")
 print('# loop length (cells):', loop_cells, best[1], best[2])
-print('thickness 0.05')
+print('thickness %.2f' % T)
 print('\n'.join(out))

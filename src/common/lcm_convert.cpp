@@ -1,5 +1,6 @@
 #include "common/lcm_convert.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "common/time_utils.hpp"
@@ -67,6 +68,25 @@ lidar_t scan_to_msg(const LaserScan& s) {
   m.times = s.times;
   m.intensities.assign(s.size(), 0.0f);
   return m;
+}
+
+ScanStampCheck detect_scan_stamp(const std::vector<int64_t>& scan_latency_us,
+                                 const std::vector<int64_t>& odometry_latency_us, double scan_period_s) {
+  ScanStampCheck c;
+  constexpr std::size_t kMinMessages = 5;
+  constexpr int64_t kRealLatencyUs = 1000;
+  if (scan_latency_us.size() < kMinMessages || odometry_latency_us.size() < kMinMessages || !(scan_period_s > 0))
+    return c;
+  bool real = false;
+  for (int64_t l : odometry_latency_us) real = real || l >= kRealLatencyUs || l <= -kRealLatencyUs;
+  if (!real) return c;
+  const int64_t scan_min = *std::min_element(scan_latency_us.begin(), scan_latency_us.end());
+  const int64_t odom_min = *std::min_element(odometry_latency_us.begin(), odometry_latency_us.end());
+  c.scan_min_latency_s = 1e-6 * static_cast<double>(scan_min);
+  c.odometry_min_latency_s = 1e-6 * static_cast<double>(odom_min);
+  c.decided = true;
+  c.start_offset_s = c.scan_min_latency_s - c.odometry_min_latency_s < 0.5 * scan_period_s ? -1.0 : 0.0;
+  return c;
 }
 
 pose_xyt_t pose_to_msg(const TimedPose& p) {

@@ -1,6 +1,7 @@
 #pragma once
 // Conversions between LCM messages and the plain values the algorithms take. Input checks live here.
 #include <string>
+#include <vector>
 
 #include <lcmtypes/lidar_t.hpp>
 #include <lcmtypes/odometry_t.hpp>
@@ -18,7 +19,8 @@ struct ScanImportParams {
   double min_time_span_s = 0.005;   // times spanning less than this (a scan stamped at once; real botlab
                                     // drivers: 0.2-3.5 ms) are respread; a SICK sweep (13 ms) is kept
   // Where the revolution starts relative to utime when times are respread: the beams get times
-  // utime + start_offset_s * period ... utime + (start_offset_s + 1) * period (botlab: utime = start).
+  // utime + start_offset_s * period ... utime + (start_offset_s + 1) * period. The real botlab logs
+  // stamp the END (-1; detect_scan_stamp below tells from the log, slam_main --scan-start-offset auto).
   double start_offset_s = 0.0;
   // Beam times further than this from utime come from another clock (a sensor's own clock): they keep
   // their spacing but are moved so the first beam is at utime + start_offset_s * period.
@@ -32,6 +34,21 @@ struct ScanImportParams {
 bool scan_from_msg(const lidar_t& msg, const ScanImportParams& params, LaserScan* out, std::string* error);
 
 lidar_t scan_to_msg(const LaserScan& scan);
+
+// Which end of its revolution a scan's utime marks, from when the scans reached the recorder (the log's
+// event times, or receive times live): a driver cannot publish a revolution before its last beam, so
+// scans stamped at the START arrive at least one period later (relative to their utime) than the
+// odometry does over the same link; scans that arrive as early as the odometry are stamped at the END
+// (the real botlab drive-square log: 2.6 ms apart at best, for a 200 ms period). Comparing the two
+// minimum latencies cancels the clocks' offset. Undecided when the odometry's latencies are all under
+// 1 ms (a log written with event time = utime: a simulator or an import) or too few messages.
+struct ScanStampCheck {
+  bool decided = false;
+  double start_offset_s = 0.0;  // for ScanImportParams::start_offset_s: -1 = utime is the end, 0 = start
+  double scan_min_latency_s = 0.0, odometry_min_latency_s = 0.0;
+};
+ScanStampCheck detect_scan_stamp(const std::vector<int64_t>& scan_latency_us,
+                                 const std::vector<int64_t>& odometry_latency_us, double scan_period_s);
 
 inline TimedPose timed_pose_from_msg(const pose_xyt_t& m) { return {m.utime, {m.x, m.y, wrap_angle(m.theta)}}; }
 inline TimedPose timed_pose_from_msg(const odometry_t& m) { return {m.utime, {m.x, m.y, wrap_angle(m.theta)}}; }

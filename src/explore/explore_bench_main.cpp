@@ -45,11 +45,34 @@ int main(int argc, char** argv) {
   double radius = kExploreRobotRadiusM;
   app.add_option("--robot-radius", radius, "A* and frontier-goal robot radius (m)")->capture_default_str()
       ->check(CLI::PositiveNumber);
+  // SLAM settings for studies (the same flags as slam_main; defaults are SlamParams').
+  const std::string slam_group = "SLAM (studies; defaults are the shipped settings)";
+  ParticleFilterParams& pf = p.slam.pf;
+  app.add_flag("--refine,!--no-refine", p.slam.slam_refine, "full SLAM: scan-to-map refinement of the estimate")
+      ->group(slam_group);
+  app.add_option("--alpha1", pf.action.alpha1, "action model: rotation noise from rotation")->capture_default_str()
+      ->group(slam_group);
+  app.add_option("--alpha2", pf.action.alpha2, "action model: rotation noise from translation")
+      ->capture_default_str()->group(slam_group);
+  app.add_option("--alpha3", pf.action.alpha3, "action model: translation noise from translation")
+      ->capture_default_str()->group(slam_group);
+  app.add_option("--alpha4", pf.action.alpha4, "action model: translation noise from rotation")
+      ->capture_default_str()->group(slam_group);
+  app.add_option("--likelihood-scale", pf.log_likelihood_scale, "temper the scan log-likelihood by this factor")
+      ->capture_default_str()->group(slam_group);
+  app.add_option("--sigma-hit", pf.sensor.sigma_hit_m, "sensor model: hit spread, metres")->capture_default_str()
+      ->group(slam_group);
+  app.add_option("--max-turn-rate", p.controller.max_w, "controller: turn rate limit, rad/s")->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  double prune_clearance = -1.0;
+  app.add_option("--prune-clearance", prune_clearance,
+                 "planner: pruned segments keep this from walls, m (default: robot radius + kExplorePruneMarginM)");
   app.add_flag("--events", events, "print the exploration's events");
   app.add_flag("-q,--quiet", quiet, "print only the result line");
   CLI11_PARSE(app, argc, argv);
 
   p.explore = default_explore_settings(radius);
+  if (prune_clearance >= 0.0) p.explore.planner.prune_clearance_m = prune_clearance;
   p.sim.seed = seed;
   p.slam.pf.seed = seed;
   if (particles > 0) p.slam.pf.num_particles = particles;

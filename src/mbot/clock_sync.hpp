@@ -14,6 +14,8 @@ class ClockSync {
  public:
   // A message stamped msg_utime (sender's clock) arrived at local_utime (receiver's monotonic clock).
   void observe(int64_t msg_utime, int64_t local_utime) {
+    // A stamp outside [0, 2^61] is corrupt (no clock reads that): ignored, so the sums below cannot overflow.
+    if (msg_utime < 0 || msg_utime > kMaxUtime || local_utime < 0 || local_utime > kMaxUtime) return;
     const int64_t off = msg_utime - local_utime;
     // A sender clock that jumped back (a restarted simulator, a replayed log) resets the estimate.
     if (!valid_ || off > offset_ || off < offset_ - kResetUs) offset_ = off;
@@ -25,6 +27,7 @@ class ClockSync {
   int64_t offset() const { return offset_; }
 
   static constexpr int64_t kResetUs = 10'000'000;  // an offset 10 s lower than the best is a clock jump
+  static constexpr int64_t kMaxUtime = int64_t{1} << 61;  // 73,000 years of microseconds: sums stay in int64
 
  private:
   bool valid_ = false;

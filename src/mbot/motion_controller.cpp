@@ -29,6 +29,7 @@ const char* to_string(ControllerMode m) {
     case ControllerMode::kTurning: return "turning";
     case ControllerMode::kAligning: return "aligning";
     case ControllerMode::kReached: return "reached";
+    case ControllerMode::kBackingOff: return "backing-off";
   }
   return "?";
 }
@@ -150,8 +151,8 @@ Pose2D MotionController::carrot(const Pose2D& pose, double lookahead, double* di
 }
 
 ControllerOutput MotionController::limited(int64_t now, double dt, double v, double w, double decel,
-                                           ControllerOutput out, double kappa) {
-  v = clampd(v, 0.0, p_.max_v);
+                                           ControllerOutput out, double kappa, double v_min) {
+  v = clampd(v, v_min, p_.max_v);
   const double dv = v < v_ ? decel * dt : p_.max_accel * dt;
   v_ = approach(v_, v, dv);
   // Following an arc, the turn rate comes from the speed actually commanded, so the arc stays the same.
@@ -164,6 +165,27 @@ ControllerOutput MotionController::limited(int64_t now, double dt, double v, dou
   const int64_t keep = static_cast<int64_t>((p_.max_prediction_s + p_.pose_timeout_s + 1.0) * 1e6);
   while (!history_.empty() && history_.front().utime < now - keep) history_.pop_front();
   return out;
+}
+
+bool MotionController::check_blocked(int64_t now) {
+  if (p_.blocked_time_s <= 0.0) return false;
+  if (v_ < p_.blocked_min_v) {  // not pushing: nothing to judge
+    watching_ = false;
+    return false;
+  }
+  if (!watching_ || distance(pose_.pose, watch_pose_) > p_.blocked_distance_m) {
+    watching_ = true;
+    watch_pose_ = pose_.pose;
+    watch_utime_ = now;
+    return false;
+  }
+  if ((now - watch_utime_) * 1e-6 < p_.blocked_time_s) return false;
+  watching_ = false;
+  backing_ = true;
+  backoff_pose_ = pose_.pose;
+  backoff_utime_ = now;
+  ++backoffs_;
+  return true;
 }
 
 ControllerOutput MotionController::step(int64_t now) {
@@ -180,6 +202,17 @@ ControllerOutput MotionController::step(int64_t now) {
   }
   const Pose2D pose = predicted_pose(now);
   out.pose_used = pose;
+  if (backing_) {
+    const bool done = distance(pose_.pose, backoff_pose_) >= p_.backoff_distance_m ||
+                      (now - backoff_utime_) * 1e-6 >= p_.backoff_timeout_s;
+    if (!done) {
+      out.mode = ControllerMode::kBackingOff;
+      return limited(now, dt, -p_.backoff_speed, 0.0, p_.max_decel, out, std::numeric_limits<double>::quiet_NaN(),
+                     -p_.backoff_speed);
+    }
+    backing_ = false;
+    turning_ = true;  // face the path again before driving on
+  }
   advance_progress(pose);
   // Sharp corners the robot has come close to are passed.
   for (std::size_t i = passed_vertex_ + 1; i + 1 < path_.size() && i <= seg_ + 1; ++i) {
@@ -216,6 +249,7 @@ ControllerOutput MotionController::step(int64_t now) {
   if (std::fabs(alpha) > p_.turn_in_place_rad) turning_ = true;
   if (turning_ && std::fabs(alpha) < p_.turn_resume_rad) turning_ = false;
   if (turning_) {
+    watching_ = false;
     out.mode = ControllerMode::kTurning;
     return limited(now, dt, 0.0, p_.heading_gain * alpha, p_.max_decel, out);
   }
@@ -232,6 +266,11 @@ ControllerOutput MotionController::step(int64_t now) {
   v = std::min(v, p_.max_v * std::max(0.0, 1.0 - std::fabs(alpha) / p_.turn_in_place_rad));
   if (std::fabs(kappa) > 1e-9) v = std::min(v, p_.max_w / std::fabs(kappa));
   v = std::max(v, p_.min_v);
+  if (check_blocked(now)) {
+    out.mode = ControllerMode::kBackingOff;
+    return limited(now, dt, -p_.backoff_speed, 0.0, p_.stop_decel, out, std::numeric_limits<double>::quiet_NaN(),
+                   -p_.backoff_speed);
+  }
   out.mode = ControllerMode::kDriving;
   return limited(now, dt, v, 0.0, p_.max_decel, out, kappa);
 }

@@ -51,6 +51,17 @@ struct ControllerParams {
   // The time a pose holds for is its utime plus this. SLAM_POSE carries its scan's utime (the scan's start)
   // but estimates the pose at the scan's end: one scan period later (0.2 s at 5 Hz). 0 for TRUE_POSE.
   double pose_time_offset_s = 0.0;
+  // Contact: commanding at least blocked_min_v forward for blocked_time_s while the measured pose (not the
+  // prediction, which moves with the commands) stays within blocked_distance_m means the robot is pushing
+  // against something (the simulator stops a robot at a wall; a real one spins its wheels). It then backs
+  // off straight at backoff_speed until it has moved backoff_distance_m or backoff_timeout_s passed, and
+  // resumes the path turning in place toward it. blocked_time_s <= 0 disables this.
+  double blocked_time_s = 1.0;
+  double blocked_min_v = 0.05;
+  double blocked_distance_m = 0.02;
+  double backoff_speed = 0.08;
+  double backoff_distance_m = 0.12;
+  double backoff_timeout_s = 3.0;
   // The command changes by the acceleration limits times the time since the previous step (the first step
   // keeps the command at rest); longer gaps between steps count as max_dt_s.
   double max_dt_s = 0.2;
@@ -63,6 +74,7 @@ enum class ControllerMode : uint8_t {
   kTurning,     // turning in place toward the carrot
   kAligning,    // at the goal position, turning to the final heading
   kReached,     // at the goal
+  kBackingOff,  // blocked (pushing against an obstacle): reversing away from it
 };
 const char* to_string(ControllerMode m);
 
@@ -88,6 +100,7 @@ class MotionController {
   ControllerOutput step(int64_t now_utime);
 
   bool has_path() const { return !path_.empty(); }
+  int backoffs() const { return backoffs_; }  // contacts detected (back-offs started) so far
   bool reached() const { return reached_; }
   const std::vector<Pose2D>& path() const { return path_; }
   const ControllerParams& params() const { return p_; }
@@ -104,7 +117,9 @@ class MotionController {
   double corner_turn(std::size_t vertex) const;
   // Applies the speed and acceleration limits and records the command. With a finite kappa, w = v * kappa.
   ControllerOutput limited(int64_t now, double dt, double v, double w, double decel, ControllerOutput out,
-                           double kappa = std::numeric_limits<double>::quiet_NaN());
+                           double kappa = std::numeric_limits<double>::quiet_NaN(), double v_min = 0.0);
+  // Contact detection while driving (see ControllerParams::blocked_time_s); true when a back-off starts.
+  bool check_blocked(int64_t now);
 
   ControllerParams p_;
   std::vector<Pose2D> path_;
@@ -118,6 +133,13 @@ class MotionController {
   int64_t last_step_utime_ = -1;
   double v_ = 0.0, w_ = 0.0;       // the last command
   std::deque<Command> history_;    // recent commands, for latency compensation
+  bool watching_ = false;          // contact detection: measured pose and time when driving started/moved
+  Pose2D watch_pose_;
+  int64_t watch_utime_ = 0;
+  bool backing_ = false;           // backing off after a contact, from backoff_pose_ since backoff_utime_
+  Pose2D backoff_pose_;
+  int64_t backoff_utime_ = 0;
+  int backoffs_ = 0;
 };
 
 // The pose after driving (v, w) for dt seconds from p along the exact arc (straight when w ~ 0).

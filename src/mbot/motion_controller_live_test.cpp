@@ -1,8 +1,6 @@
 // Live test of the motion_controller process over LCM (port 7760, ttl=0): a path and fresh poses make it
 // drive at the command rate; poses that stop coming make it stop; SIGTERM ends it with a stop command.
 #include <signal.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <chrono>
 #include <string>
@@ -16,23 +14,12 @@
 #include <lcmtypes/robot_path_t.hpp>
 
 #include "common/time_utils.hpp"
+#include "test_process.hpp"
 
 namespace botlab {
 namespace {
 
 const std::string kUrl = "udpm://239.255.76.67:7760?ttl=0";
-
-pid_t spawn(const std::vector<std::string>& args) {
-  const pid_t pid = fork();
-  if (pid == 0) {
-    std::vector<char*> argv;
-    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    execv(argv[0], argv.data());
-    _exit(127);
-  }
-  return pid;
-}
 
 struct Sink {
   std::vector<std::pair<double, mbot_motor_command_t>> cmds;  // (arrival s, command)
@@ -74,9 +61,11 @@ TEST(MotionControllerLive, DrivesOnAPathStopsOnStalePosesAndOnSigterm) {
       "MBOT_MOTOR_COMMAND",
       +[](const lcm::ReceiveBuffer* b, const std::string& c, const mbot_motor_command_t* m, Sink* s) { s->on(b, c, m); },
       &sink);
-  const pid_t pid = spawn({exe, "--lcm-url", kUrl, "--rate-hz", "40", "--pose-timeout", "0.3",
-                           "--pose-channel", "TRUE_POSE", "--duration", "20"});
-  ASSERT_GT(pid, 0);
+  const std::string log = ::testing::TempDir() + "/motion_controller_live.log";
+  botlab_test::ChildProcess controller({exe, "--lcm-url", kUrl, "--rate-hz", "40", "--pose-timeout", "0.3",
+                                        "--pose-channel", "TRUE_POSE", "--duration", "20"},
+                                       {}, log);
+  ASSERT_TRUE(controller.started());
   std::this_thread::sleep_for(std::chrono::milliseconds(300));  // let it subscribe
 
   robot_path_t path;
@@ -94,12 +83,9 @@ TEST(MotionControllerLive, DrivesOnAPathStopsOnStalePosesAndOnSigterm) {
   // Poses stop: within the timeout (+ braking) the commands go to zero.
   pump(lcm, 1.0, [] {});
   const std::size_t stale_end = sink.cmds.size();
-  kill(pid, SIGTERM);
-  int status = 0;
+  controller.signal(SIGTERM);
   pump(lcm, 0.3, [] {});
-  ASSERT_EQ(waitpid(pid, &status, 0), pid);
-  ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 0);
+  EXPECT_EQ(controller.wait_for(std::chrono::seconds(5)), 0) << "motion_controller after SIGTERM; see " << log;
 
   ASSERT_GT(driving_end, 20u);
   // The command rate: ~40 Hz while driving (30..50 allows for scheduling).

@@ -355,3 +355,73 @@ TEST(MotionController, TheSamePathSentAgainKeepsItsProgress) {
 
 }  // namespace
 }  // namespace botlab
+
+namespace botlab {
+namespace {
+
+// Pushing against a wall: the commands say "forward" but the measured pose stays put. The controller
+// must notice within blocked_time_s (+ the speed-up), back off straight, and then face the path again.
+TEST(MotionController, BacksOffWhenThePoseDoesNotFollowTheCommands) {
+  ControllerParams p;
+  MotionController c(p);
+  c.set_path({{0, 0, 0}, {2.0, 0, 0}});
+  const int64_t t0 = 1'000'000'000, dt = 20'000;
+  Pose2D pose{0, 0, 0};
+  bool backed = false;
+  double min_v = 1.0;
+  int64_t t = t0;
+  // The robot is blocked: the pose never moves while the controller commands forward motion.
+  for (; t < t0 + 4'000'000 && !backed; t += dt) {
+    c.set_pose({t, pose});
+    const ControllerOutput out = c.step(t);
+    if (out.mode == ControllerMode::kBackingOff) backed = true;
+  }
+  ASSERT_TRUE(backed) << "no back-off after 4 s of blocked driving";
+  EXPECT_LT((t - t0) * 1e-6, p.blocked_time_s + 1.5);
+  EXPECT_EQ(c.backoffs(), 1);
+  // Backing off: the robot now moves with the (negative) commands until it is backoff_distance_m back.
+  int backing_steps = 0;
+  for (int k = 0; k < 400; ++k, t += dt) {
+    c.set_pose({t, pose});
+    const ControllerOutput out = c.step(t);
+    min_v = std::min(min_v, out.v);
+    pose = unicycle_step(pose, out.v, out.w, dt * 1e-6);
+    if (out.mode != ControllerMode::kBackingOff) break;
+    ++backing_steps;
+  }
+  EXPECT_GT(backing_steps, 0);
+  EXPECT_LT(min_v, 0.0);
+  EXPECT_GE(min_v, -p.backoff_speed - 1e-9);
+  EXPECT_NEAR(pose.x, -p.backoff_distance_m, 0.03);  // backed straight, about the distance asked
+  EXPECT_NEAR(pose.y, 0.0, 1e-6);
+  // Then it drives the path again, forward.
+  double max_v = 0.0;
+  for (int k = 0; k < 200; ++k, t += dt) {
+    c.set_pose({t, pose});
+    const ControllerOutput out = c.step(t);
+    EXPECT_NE(out.mode, ControllerMode::kBackingOff);
+    max_v = std::max(max_v, out.v);
+    pose = unicycle_step(pose, out.v, out.w, dt * 1e-6);
+  }
+  EXPECT_GT(max_v, 0.1);
+  EXPECT_GT(pose.x, 0.2);
+}
+
+// A robot that moves as commanded is never taken for blocked, even creeping into the goal.
+TEST(MotionController, DoesNotBackOffWhileMoving) {
+  MotionController c;
+  c.set_path({{0, 0, 0}, {1.0, 0, 0}, {1.0, 1.0, 0}});
+  const int64_t t0 = 1'000'000'000, dt = 20'000;
+  Pose2D pose{0, 0, 0};
+  for (int64_t t = t0; t < t0 + 15'000'000; t += dt) {
+    c.set_pose({t, pose});
+    const ControllerOutput out = c.step(t);
+    ASSERT_NE(out.mode, ControllerMode::kBackingOff) << "at t " << (t - t0) * 1e-6 << " s";
+    pose = unicycle_step(pose, out.v, out.w, dt * 1e-6);
+  }
+  EXPECT_TRUE(c.reached());
+  EXPECT_EQ(c.backoffs(), 0);
+}
+
+}  // namespace
+}  // namespace botlab

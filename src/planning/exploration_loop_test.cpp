@@ -10,6 +10,7 @@
 
 #include "mbot/motion_controller.hpp"
 #include "planning/exploration.hpp"
+#include "planning/exploration_defaults.hpp"
 #include "planning/exploration_test_util.hpp"
 #include "planning/motion_planner.hpp"
 #include "slam/map_file.hpp"
@@ -83,11 +84,11 @@ double coverage(const TruthWorld& w, const OccupancyGrid& map) {
 }
 
 LoopResult run_loop(const TruthWorld& world, double max_s) {
-  MotionPlannerParams mpp;
-  mpp.astar.robot_radius_m = 0.12;  // > robot radius + half a cell: a disc of 0.1 m never touches a wall cell
-  MotionPlanner planner(mpp);
-  ExplorationParams ep;
-  ep.frontiers.robot_radius_m = 0.12;
+  // The closed loop's own settings (motion_planner --explore, explore_bench): robot radius 0.12 m (> the
+  // 0.1 m disc + half a cell) and pruned segments kept further from walls than that.
+  const ExploreSettings settings = default_explore_settings();
+  MotionPlanner planner(settings.planner);
+  ExplorationParams ep = settings.exploration;
   ep.frontiers.safety_margin_m = 0.05;
   Exploration ex(ep, [&planner](const Pose2D& s, const Pose2D& g, const OccupancyGrid&) {
     const PlannedPath p = planner.plan_between(s, g);

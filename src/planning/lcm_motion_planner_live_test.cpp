@@ -1,12 +1,7 @@
 // Live test of the motion_planner process over LCM (ports 7730-7731, ttl=0): publish a map, a pose and
 // a goal, check that a safe CONTROLLER_PATH arrives.
-#include <signal.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <chrono>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -20,6 +15,7 @@
 #include "planning/path_safety.hpp"
 #include "planning/planning_test_grids.hpp"
 #include "slam/occupancy_grid_msg.hpp"
+#include "test_process.hpp"
 
 namespace botlab {
 namespace {
@@ -27,31 +23,6 @@ namespace {
 using namespace test;
 
 std::string url_for(int port) { return "udpm://239.255.76.67:" + std::to_string(port) + "?ttl=0"; }
-
-pid_t spawn(const std::vector<std::string>& args) {
-  const pid_t pid = fork();
-  if (pid == 0) {
-    std::vector<char*> argv;
-    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    execv(argv[0], argv.data());
-    _exit(127);
-  }
-  return pid;
-}
-
-// Waits for the child to exit (it does after --once); ends it by its pid if it does not.
-int reap(pid_t pid, double wait_s) {
-  int status = 0;
-  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(wait_s);
-  while (std::chrono::steady_clock::now() < end) {
-    if (waitpid(pid, &status, WNOHANG) == pid) return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  kill(pid, SIGTERM);
-  waitpid(pid, &status, 0);
-  return -2;
-}
 
 struct PathSink {
   std::vector<robot_path_t> paths;
@@ -78,8 +49,9 @@ std::vector<robot_path_t> drive(int port, bool send_goal, const std::vector<std:
   PathSink sink;
   // subscribeFunction: GCC's UBSan flags LCM's member-pointer dispatch of subscribe() (a false positive).
   lcm.subscribeFunction("CONTROLLER_PATH", &on_path, &sink);
-  const pid_t pid = spawn(args);
-  EXPECT_GT(pid, 0);
+  const std::string log = ::testing::TempDir() + "/motion_planner_live_" + std::to_string(port) + ".log";
+  botlab_test::ChildProcess planner(args, {}, log);
+  EXPECT_TRUE(planner.started());
   const occupancy_grid_t map = grid_to_msg(room(), 1000);
   pose_xyt_t pose{1000, 0.5f, 0.5f, 0.0f};
   pose_xyt_t goal{1000, 3.5f, 0.5f, 0.0f};
@@ -90,7 +62,8 @@ std::vector<robot_path_t> drive(int port, bool send_goal, const std::vector<std:
     if (send_goal) lcm.publish("MOTION_PLANNER_GOAL", &goal);
     lcm.handleTimeout(100);
   }
-  EXPECT_EQ(reap(pid, 5.0), 0);
+  // It exits after --once; if it does not, the ChildProcess ends it by its pid.
+  EXPECT_EQ(planner.wait_for(std::chrono::seconds(5)), 0) << "motion_planner --once; see " << log;
   return sink.paths;
 }
 

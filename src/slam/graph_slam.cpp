@@ -6,8 +6,53 @@
 namespace botlab {
 
 GraphSlam::GraphSlam(const GraphSlamParams& params)
-    : params_(params), local_matcher_(params.local_match), loop_matcher_(params.loop_match),
+    : params_(params), local_matcher_(params.local_match), local_wide_matcher_(params.local_wide_match),
+      local_wide_refiner_(params.local_wide_refine), loop_matcher_(params.loop_match),
       loop_refiner_(params.loop_refine_match) {}
+
+bool GraphSlam::accepted(const ScanMatchResult& m, const Pose2D& guess) const {
+  // "On the edge": within one search step of the window's border.
+  const ScanMatchParams& w = params_.local_match;
+  const double step_xy = w.xy_step_cells * params_.local_grid.meters_per_cell;
+  const bool edge = std::fabs(m.pose.x - guess.x) >= w.window_xy_m - step_xy ||
+                    std::fabs(m.pose.y - guess.y) >= w.window_xy_m - step_xy ||
+                    std::fabs(wrap_angle(m.pose.theta - guess.theta)) >= w.window_theta_rad - w.theta_step_rad;
+  return m.score >= params_.local_accept_score && !edge;
+}
+
+ScanMatchResult GraphSlam::match_local(const std::vector<Pose2D>& guesses) {
+  const Pose2D& guess = guesses.front();
+  ScanMatchResult best = local_matcher_.match(points_, guess, local_map_);
+  last_match_fallback_ = false;
+  if (params_.local_accept_score <= 0 || accepted(best, guess)) return best;
+  last_match_fallback_ = true;
+  // Score x the largest of the motion priors around the guesses.
+  const auto posterior = [&](const ScanMatchResult& m) {
+    double prior = 0;
+    for (const Pose2D& g : guesses) prior = std::max(prior, local_wide_matcher_.prior_factor(m.pose, g));
+    return m.score * prior;
+  };
+  double best_post = posterior(best);
+  for (std::size_t k = 1; k < guesses.size(); ++k) {
+    const ScanMatchResult v = local_matcher_.match(points_, guesses[k], local_map_);
+    const double post = posterior(v);
+    if (post > best_post) {
+      best = v, best_post = post;
+      ++stats_.velocity_wins;
+      if (accepted(v, guesses[k])) return best;
+    }
+  }
+  ++stats_.wide_searches;
+  if (local_wide_map_stale_) {
+    local_wide_map_ = MatchGrid::from_points(local_points_, params_.local_wide_grid);
+    local_wide_map_stale_ = false;
+  }
+  const ScanMatchResult coarse = local_wide_matcher_.match(points_, guess, local_wide_map_);
+  const ScanMatchResult wide = local_wide_refiner_.match(points_, coarse.pose, local_map_);
+  if (posterior(wide) <= best_post) return best;
+  ++stats_.wide_wins;
+  return wide;
+}
 
 void GraphSlam::add_scan(const LaserScan& scan, const Pose2D& odom_start, const Pose2D& odom_end) {
   ++stats_.scans;
@@ -27,7 +72,13 @@ void GraphSlam::add_scan(const LaserScan& scan, const Pose2D& odom_start, const 
       if (!first) {
         const Pose2D guess = compose(graph_.nodes().back(), odom_since);
         estimate = guess;
-        const ScanMatchResult m = local_matcher_.match(points_, guess, local_map_);
+        // The other guesses: constant velocity (the last node step again, from the second node step
+        // on).
+        const int n = static_cast<int>(graph_.nodes().size());
+        const Pose2D& last = graph_.nodes()[n - 1];
+        guesses_.assign(1, guess);
+        if (n >= 2) guesses_.push_back(compose(last, relative(graph_.nodes()[n - 2], last)));
+        const ScanMatchResult m = match_local(guesses_);
         if (m.score >= params_.local_min_score) {
           estimate = m.pose;
         } else {
@@ -37,10 +88,11 @@ void GraphSlam::add_scan(const LaserScan& scan, const Pose2D& odom_start, const 
         const bool matched = m.score >= params_.local_min_score;
         add_node(estimate, odom_end);
         const Pose2D z = relative(graph_.nodes()[prev], estimate);
-        graph_.add_edge({prev, prev + 1, matched ? z : odom_since,
-                         matched ? information_from_sigmas(params_.match_sigma_xy_m, params_.match_sigma_theta_rad)
-                                 : information_from_sigmas(params_.odom_sigma_xy_m, params_.odom_sigma_theta_rad),
-                         false});
+        const Eigen::Matrix3d info =
+            !matched               ? information_from_sigmas(params_.odom_sigma_xy_m, params_.odom_sigma_theta_rad)
+            : last_match_fallback_ ? information_from_sigmas(params_.fallback_sigma_xy_m, params_.fallback_sigma_theta_rad)
+                                   : information_from_sigmas(params_.match_sigma_xy_m, params_.match_sigma_theta_rad);
+        graph_.add_edge({prev, prev + 1, matched ? z : odom_since, info, matched && last_match_fallback_});
       } else {
         add_node(estimate, odom_end);
       }
@@ -61,7 +113,8 @@ void GraphSlam::add_scan(const LaserScan& scan, const Pose2D& odom_start, const 
     build_moving_scan(scan, odom_start, odom_end, MovingScanParams{1}, &rays_);
     scan_end_points(rays_, params_.min_range_m, params_.max_range_m, params_.match_beam_stride, &points_);
     const Pose2D& node_pose = graph_.nodes()[rec.node];
-    const ScanMatchResult m = local_matcher_.match(points_, compose(node_pose, odom_since), local_map_);
+    guesses_.assign(1, compose(node_pose, odom_since));
+    const ScanMatchResult m = match_local(guesses_);
     if (m.score >= params_.local_min_score)
       rec.from_node = compose(relative(node_pose, m.pose), relative(odom_end, odom_start));
   }
@@ -89,6 +142,7 @@ void GraphSlam::rebuild_local_map() {
       local_points_.push_back({static_cast<float>(p.x + c * q.x - s * q.y), static_cast<float>(p.y + s * q.x + c * q.y)});
   }
   local_map_ = MatchGrid::from_points(local_points_, params_.local_grid);
+  local_wide_map_stale_ = true;
 }
 
 void GraphSlam::close_submap_if_full() {

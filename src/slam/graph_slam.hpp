@@ -38,11 +38,34 @@ struct GraphSlamParams {
   int local_map_nodes = 50;            // Intel: 25 -> 0.0681 m, 50 -> 0.0665 m
   MatchGridParams local_grid{0.05, 0.1f, 1.0f, 1.0};
   ScanMatchParams local_match{0.3, 0.1745, 1, 0.01745, true, 20, 0.3, 0.2};  // +-0.3 m, +-10 deg
+  // Fallbacks for poor odometry (the corrected Intel log with synthetic noise is 0.55 m / 0.3 rad
+  // between scans and its odometry is off by up to 1.7 m / 98 degrees in one step). A narrow match is
+  // taken when it scores at least local_accept_score and its best is not on the window's edge (an
+  // edge best means the optimum may lie outside). Otherwise, for a node, a narrow match from the
+  // constant-velocity guess (the last node step repeated: the Intel robot turns in place in runs of
+  // similar steps) and then a wide search from the odometry guess (15 cm / 2 deg steps without
+  // refinement, then a fine one around its best with Gauss-Newton) run too, and the best-scoring
+  // result is taken, "best" by score x motion prior (ScanMatchParams::prior_sigma_*; the largest of the
+  // priors around the guesses), so that of two look-alike places the one nearer a guess wins. The
+  // wide window stops at +-90 degrees: corridors look the same turned by 180.
+  // On logs with good odometry the narrow match passes and nothing changes.
+  double local_accept_score = 0.65;    // 0 turns the fallbacks off
+  // The wide coarse stage scores on a blurred copy of the local map (built only when needed): its
+  // 15 cm / 2 deg steps land up to ~10 cm and 1 deg off the true pose, where the sharp 10 cm
+  // likelihood would rank the true place below a wrong one.
+  MatchGridParams local_wide_grid{0.05, 0.25f, 1.0f, 1.0};
+  // +-1.5 m, +-90 deg; prior 1 m, 50 deg (the high-noise Intel odometry: step errors p95 0.7 m, 40 deg;
+  // on the low-noise logs a prior of 0.5 m / 20 deg does as well, on the high-noise ones worse)
+  ScanMatchParams local_wide_match{1.5, 1.571, 3, 0.0349, false, 20, 0.3, 0.3, 1.0, 0.873};
+  ScanMatchParams local_wide_refine{0.15, 0.0524, 1, 0.00873, true, 20, 0.3, 0.3};    // +-0.15 m, +-3 deg
   // Scans that make no node are matched against the local map as well (their pose, not the graph).
   bool match_every_scan = true;
   double local_min_score = 0.3;        // below: the match is not trusted and odometry is used
   // Edge uncertainties (standard deviations).
   double match_sigma_xy_m = 0.02, match_sigma_theta_rad = 0.01;
+  // A node edge from a fallback match (not the accepted narrow one) is less sure: wider and
+  // Huber-weighted, so that loop closures can undo a wrong one.
+  double fallback_sigma_xy_m = 0.1, fallback_sigma_theta_rad = 0.05;
   double odom_sigma_xy_m = 0.1, odom_sigma_theta_rad = 0.05;
   // Loop closing.
   bool loop_closing = true;
@@ -69,6 +92,8 @@ struct GraphSlamParams {
 struct GraphSlamStats {
   int scans = 0, nodes = 0;
   int local_matches_rejected = 0;
+  int wide_searches = 0, wide_wins = 0;  // wide fallback runs, and the runs that beat the narrow match
+  int velocity_wins = 0;                 // constant-velocity guesses that beat the odometry guess
   int loop_attempts = 0, loop_closures = 0, optimizations = 0;
 };
 
@@ -103,6 +128,10 @@ class GraphSlam {
     Pose2D from_node;               // scan's start pose in that node's frame (odometry)
   };
   void add_node(const Pose2D& estimate, const Pose2D& odom_end);
+  // Narrow match from the odometry guess (guesses[0]), then the fallbacks when it is not accepted:
+  // narrow matches from the other guesses, then the wide search from guesses[0].
+  ScanMatchResult match_local(const std::vector<Pose2D>& guesses);
+  bool accepted(const ScanMatchResult& m, const Pose2D& guess) const;
   void rebuild_local_map();
   void close_submap_if_full();
   void try_loop_closures(int node);
@@ -113,9 +142,13 @@ class GraphSlam {
   std::vector<Submap> submaps_;
   std::vector<ScanRecord> scans_;
   MatchGrid local_map_;
-  ScanMatcher local_matcher_, loop_matcher_, loop_refiner_;
+  MatchGrid local_wide_map_;        // blurred copy of local_map_, built on demand
+  bool local_wide_map_stale_ = true;
+  ScanMatcher local_matcher_, local_wide_matcher_, local_wide_refiner_, loop_matcher_, loop_refiner_;
   std::vector<ScanRay> rays_;       // scratch
   std::vector<Point2f> points_, local_points_;
+  std::vector<Pose2D> guesses_;     // scratch
+  bool last_match_fallback_ = false;  // match_local's result came from a fallback
   int submap_start_ = 0;
   int closures_since_opt_ = 0;
   GraphSlamStats stats_;

@@ -79,6 +79,19 @@ float MatchGrid::distance(double wx, double wy, double* gx, double* gy) const {
   return static_cast<float>((d00 * (1 - fx) + d10 * fx) * (1 - fy) + (d01 * (1 - fx) + d11 * fx) * fy);
 }
 
+double ScanMatcher::prior_factor(const Pose2D& pose, const Pose2D& guess) const {
+  double e = 0;
+  if (params_.prior_sigma_xy_m > 0) {
+    const double dx = (pose.x - guess.x) / params_.prior_sigma_xy_m, dy = (pose.y - guess.y) / params_.prior_sigma_xy_m;
+    e += dx * dx + dy * dy;
+  }
+  if (params_.prior_sigma_theta_rad > 0) {
+    const double d = wrap_angle(pose.theta - guess.theta) / params_.prior_sigma_theta_rad;
+    e += d * d;
+  }
+  return std::exp(-0.5 * e);
+}
+
 double ScanMatcher::score_at(const std::vector<Point2f>& points, const Pose2D& pose, const MatchGrid& grid) {
   if (points.empty() || grid.empty()) return 0.0;
   const double c = std::cos(pose.theta), s = std::sin(pose.theta);
@@ -116,6 +129,19 @@ ScanMatchResult ScanMatcher::match(const std::vector<Point2f>& points, const Pos
       row[2 * i + 1] = static_cast<int>(std::floor(gv + (s * px + c * py) / res_m));
     }
   }
+  // The prior is separable: exp(-dx^2/2s^2) exp(-dy^2/2s^2) exp(-dth^2/2s^2), one table per axis.
+  prior_xy_.assign(2 * nxy + 1, 1.0);
+  prior_theta_.assign(n_theta, 1.0);
+  if (params_.prior_sigma_xy_m > 0)
+    for (int i = -nxy; i <= nxy; ++i) {
+      const double d = i * step * res_m / params_.prior_sigma_xy_m;
+      prior_xy_[i + nxy] = std::exp(-0.5 * d * d);
+    }
+  if (params_.prior_sigma_theta_rad > 0)
+    for (int t = -nth; t <= nth; ++t) {
+      const double d = t * params_.theta_step_rad / params_.prior_sigma_theta_rad;
+      prior_theta_[t + nth] = std::exp(-0.5 * d * d);
+    }
   double best = -1;
   int best_t = nth, best_dx = 0, best_dy = 0;
   for (std::size_t t = 0; t < n_theta; ++t) {
@@ -125,6 +151,7 @@ ScanMatchResult ScanMatcher::match(const std::vector<Point2f>& points, const Pos
         const int dx = ix * step, dy = iy * step;
         double sum = 0;
         for (std::size_t i = 0; i < np; ++i) sum += grid.likelihood_or_zero(row[2 * i] + dx, row[2 * i + 1] + dy);
+        sum *= prior_theta_[t] * prior_xy_[ix + nxy] * prior_xy_[iy + nxy];
         // Ties (flat score) prefer the candidate nearest the guess.
         const double pen = 1e-9 * (std::abs(ix) + std::abs(iy) + std::abs(static_cast<int>(t) - nth));
         if (sum - pen > best) best = sum - pen, best_t = static_cast<int>(t), best_dx = dx, best_dy = dy;

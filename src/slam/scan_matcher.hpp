@@ -63,6 +63,12 @@ struct ScanMatchParams {
   double refine_max_distance_m = 0.3;     // points further from an obstacle are outliers in refinement
   // Refinement may not move the pose further than this from the search's best (else it is rejected).
   double refine_max_shift_m = 0.2;
+  // Optional motion prior for the search (Olson 2009: posterior = scan likelihood x motion prior): each
+  // candidate's score is multiplied by exp(-dxy^2 / 2 sxy^2 - dtheta^2 / 2 stheta^2), its offset from
+  // the guess, so that of two look-alike places (a corridor, a junction turned by 90 degrees) the one
+  // nearer the odometry wins. 0 (default): no prior.
+  double prior_sigma_xy_m = 0.0;
+  double prior_sigma_theta_rad = 0.0;
 };
 
 struct ScanMatchResult {
@@ -82,6 +88,8 @@ class ScanMatcher {
   explicit ScanMatcher(const ScanMatchParams& params = {}) : params_(params) {}
   // Matches points (robot frame) against the grid starting from `guess` (grid frame).
   ScanMatchResult match(const std::vector<Point2f>& points, const Pose2D& guess, const MatchGrid& grid);
+  // The prior factor of a pose offset (1 without a prior).
+  double prior_factor(const Pose2D& pose, const Pose2D& guess) const;
   // The mean likelihood of the points at a pose.
   static double score_at(const std::vector<Point2f>& points, const Pose2D& pose, const MatchGrid& grid);
   // Gauss-Newton refinement alone, from `start`.
@@ -94,6 +102,7 @@ class ScanMatcher {
   ScanMatchParams params_;
   std::vector<float> rotated_;   // scratch: per theta, the rotated points in grid-cell units
   std::vector<int> cells_;       // scratch: per theta and point, the flat cell offset at the centre shift
+  std::vector<double> prior_xy_, prior_theta_;  // scratch: separable prior factors per shift and theta
 };
 
 }  // namespace botlab

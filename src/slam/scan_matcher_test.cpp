@@ -125,5 +125,40 @@ TEST(ScanMatcher, EndPointsFromRays) {
   EXPECT_FLOAT_EQ(pts[1].y, 1.0f);
 }
 
+
+// Two look-alike places 1 m apart, the far one a slightly better fit (the near copy lacks a fifth of its
+// points): without a prior the search takes the far one, with a motion prior (ScanMatchParams::prior_*)
+// the one near the guess.
+TEST(ScanMatcher, MotionPriorPrefersTheLookAlikeNearTheGuess) {
+  std::vector<Point2f> pattern;
+  for (int i = 0; i <= 20; ++i) {
+    pattern.push_back({static_cast<float>(0.025 * i), 0.0f});   // an L: 0.5 m along x
+    pattern.push_back({0.0f, static_cast<float>(0.025 * i)});   // and 0.5 m along y
+  }
+  std::vector<Point2f> map_points;
+  for (std::size_t k = 0; k < pattern.size(); ++k) {
+    if (k % 5 != 0) map_points.push_back(pattern[k]);                           // near copy, incomplete
+    map_points.push_back({pattern[k].x + 1.0f, pattern[k].y});                  // far copy, complete
+  }
+  const MatchGrid grid = MatchGrid::from_points(map_points, {0.025, 0.05f, 0.5f, 1.0});
+  ScanMatchParams p;
+  p.window_xy_m = 1.5;
+  p.window_theta_rad = 0.1;
+  p.refine = false;
+  const Pose2D guess{0.1, 0.0, 0.0};
+  const ScanMatchResult free = ScanMatcher(p).match(pattern, guess, grid);
+  EXPECT_NEAR(free.pose.x, 1.0, 0.03);
+  p.prior_sigma_xy_m = 0.3;
+  p.prior_sigma_theta_rad = 0.2;
+  ScanMatcher with_prior(p);
+  const ScanMatchResult near = with_prior.match(pattern, guess, grid);
+  EXPECT_NEAR(near.pose.x, 0.0, 0.03);
+  EXPECT_NEAR(near.pose.y, 0.0, 0.03);
+  EXPECT_LT(near.score, free.score);  // the score stays the plain fit
+  EXPECT_NEAR(with_prior.prior_factor(guess, guess), 1.0, 1e-12);
+  EXPECT_NEAR(with_prior.prior_factor({0.4, 0.0, 0.0}, guess), std::exp(-0.5), 1e-9);
+  EXPECT_NEAR(ScanMatcher().prior_factor({5.0, 5.0, 3.0}, guess), 1.0, 1e-12);  // no prior by default
+}
+
 }  // namespace
 }  // namespace botlab

@@ -9,12 +9,30 @@
 #include <CLI/CLI.hpp>
 
 #include "common/channels.hpp"
+#include "common/lcm_convert.hpp"
+#include "common/lcm_log.hpp"
 #include "common/lcm_url.hpp"
 #include "slam/lcm_slam_node.hpp"
 #include "slam/map_file.hpp"
 #include "slam/slam_offline.hpp"
 
 using namespace botlab;
+
+namespace {
+
+// --scan-start-offset auto on a log: which end of the revolution LIDAR's utime marks, from when the
+// scans and the odometry reached the recorder (common/lcm_convert.hpp, detect_scan_stamp).
+ScanStampCheck scan_stamp_of_log(const std::string& path, const ChannelNames& ch, double period_s) {
+  std::vector<int64_t> scans, odom;
+  LogReader reader(path);
+  reader.set_warning_sink([](const std::string&) {});  // the real run reports them
+  reader.on<lidar_t>(ch.lidar, [&](const lidar_t& m, int64_t event) { scans.push_back(event - m.utime); });
+  reader.on<odometry_t>(ch.odometry, [&](const odometry_t& m, int64_t event) { odom.push_back(event - m.utime); });
+  reader.run();
+  return detect_scan_stamp(scans, odom, period_s);
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"slam_main: occupancy-grid mapping, localization and SLAM on LCM or on a log file"};
@@ -61,8 +79,11 @@ int main(int argc, char** argv) {
   app.add_option("--scan-period", scan_period,
                  "seconds one revolution takes, to spread the times of scans stamped at once (-1: measured "
                  "between scans, else 0.2; 0: instantaneous scans)")->capture_default_str();
-  app.add_option("--scan-start-offset", params.scan_import.start_offset_s,
-                 "where the revolution starts relative to the scan's utime, in periods")->capture_default_str();
+  std::string start_offset = "auto";
+  app.add_option("--scan-start-offset", start_offset,
+                 "where the revolution starts relative to the scan's utime, in periods (scans stamped at once): "
+                 "0 = utime is the start, -1 = the end; auto = offline, from when the scans reached the log "
+                 "relative to the odometry (real botlab logs: the end), else 0")->capture_default_str();
   app.add_option("--lidar-max-range", params.scan_import.max_range_m, "longer lidar ranges are no returns, metres")
       ->capture_default_str();
   const std::string mcl = "Localization and SLAM (particle filter)";
@@ -160,6 +181,30 @@ int main(int argc, char** argv) {
   }
   g.origin_x = origin.empty() ? -0.5 * g.width * res : origin[0];
   g.origin_y = origin.empty() ? -0.5 * g.height * res : origin[1];
+  if (start_offset != "auto") {
+    try {
+      std::size_t used = 0;
+      params.scan_import.start_offset_s = std::stod(start_offset, &used);
+      if (used != start_offset.size() || !std::isfinite(params.scan_import.start_offset_s)) throw std::invalid_argument("");
+    } catch (const std::exception&) {
+      std::cerr << "slam_main: --scan-start-offset " << start_offset << ": not a number of periods or 'auto'\n";
+      return 2;
+    }
+  } else if (!log_path.empty()) {
+    try {
+      const ScanStampCheck c = scan_stamp_of_log(log_path, opt.channels,
+                                                 scan_period > 0.0 ? scan_period : params.scan_import.scan_period_s);
+      if (c.decided) params.scan_import.start_offset_s = c.start_offset_s;
+      if (c.decided && !opt.quiet)
+        std::cerr << "slam_main: " << opt.channels.lidar << " utime marks the "
+                  << (c.start_offset_s < 0 ? "end" : "start") << " of each revolution (scans reach the log "
+                  << 1e3 * (c.scan_min_latency_s - c.odometry_min_latency_s) << " ms after "
+                  << opt.channels.odometry << " at the least)\n";
+    } catch (const std::exception& e) {
+      std::cerr << "slam_main: " << e.what() << "\n";
+      return 1;
+    }
+  }
   if (scan_period >= 0.0) {
     params.measure_scan_period = false;
     params.scan_import.scan_period_s = scan_period;

@@ -63,6 +63,10 @@ nlohmann::json slam_summary(const SlamSystem& system) {
   j["poses_received"] = s.poses_received;
   j["poses_out_of_order"] = s.poses_out_of_order;
   j["odometry_received"] = s.odometry_received;
+  j["odometry_jumps"] = s.odometry_jumps;
+  j["odometry_rejected"] = s.odometry_rejected;
+  j["odometry_out_of_order"] = s.odometry_out_of_order;
+  j["scans_out_of_order"] = s.scans_out_of_order;
   j["maps_published"] = s.maps_published;
   j["hits_outside_map"] = s.hits_outside_map;
   j["beams_from_outside_map"] = s.beams_from_outside;

@@ -32,6 +32,7 @@ SlamSystem::SlamSystem(const SlamParams& params, SlamOutputs outputs)
       mapper_(params.mapping),
       poses_(pose_buffer_params(params)),
       odometry_(pose_buffer_params(params)),
+      odometry_continuity_(params.odometry_continuity),
       filter_(params.pf),
       matcher_(params.slam_match) {
   if (params_.mode == SlamMode::kLocalizationOnly) {
@@ -92,6 +93,16 @@ void SlamSystem::on_lidar(const lidar_t& msg, int64_t event_utime) {
                               " (further bad scans are counted in the summary)");
     return;
   }
+  if (have_accepted_scan_ && msg.utime <= last_accepted_scan_utime_) {
+    // Time went backwards (a replayed or restarted source): the filter must not move back along the odometry.
+    ++stats_.scans_out_of_order;
+    warn_once("scan-order", "lidar scan at utime " + std::to_string(msg.utime) +
+                                " is not after the previous scan (time went backwards); skipped (further "
+                                "ones are counted in the summary)");
+    return;
+  }
+  last_accepted_scan_utime_ = msg.utime;
+  have_accepted_scan_ = true;
   stats_.last_scan_period_s = ip.scan_period_s;
   pending_.push_back(std::move(scan));
   while (pending_.size() > params_.max_pending_scans) {
@@ -114,7 +125,23 @@ void SlamSystem::on_pose(const pose_xyt_t& msg, int64_t event_utime) {
 
 void SlamSystem::on_odometry(const odometry_t& msg, int64_t /*event_utime*/) {
   ++stats_.odometry_received;
-  odometry_.add(timed_pose_from_msg(msg));
+  bool jumped = false;
+  const std::optional<TimedPose> odom = odometry_continuity_.correct(timed_pose_from_msg(msg), &jumped);
+  if (!odom) {
+    ++stats_.odometry_rejected;
+    warn_once("bad-odometry", "odometry at utime " + std::to_string(msg.utime) +
+                                  " has a NaN or infinite field and is ignored (the count is in the summary)");
+    return;
+  }
+  if (jumped) {
+    ++stats_.odometry_jumps;
+    warn_once("odometry-jump", "odometry at utime " + std::to_string(msg.utime) + " jumped " +
+                                   std::to_string(odometry_continuity_.last_jump_m()) + " m / " +
+                                   std::to_string(odometry_continuity_.last_jump_rad()) +
+                                   " rad since the previous message, more than the robot can move: taken as an "
+                                   "odometry reset, not as motion (further jumps are counted in the summary)");
+  }
+  if (!odometry_.add(*odom)) ++stats_.odometry_out_of_order;
 }
 
 void SlamSystem::finish(int64_t event_utime) {
@@ -134,7 +161,12 @@ void SlamSystem::process_ready(int64_t event_utime, bool at_end) {
     const auto start = poses.at(s.start_utime());
     const auto end = poses.at(s.end_utime());
     if (start && end) {
-      process_scan(s, *start, *end, event_utime);
+      if (params_.deskew_turn_rate_changes) {
+        deskew_heading_changes(s, poses, *start, *end, &deskewed_);
+        process_scan(deskewed_, *start, *end, event_utime);
+      } else {
+        process_scan(s, *start, *end, event_utime);
+      }
     } else {
       ++stats_.scans_without_pose;
       warn_once("no-pose", "a scan at utime " + std::to_string(s.utime) + " has no " +
@@ -144,6 +176,29 @@ void SlamSystem::process_ready(int64_t event_utime, bool at_end) {
                                " channel carry poses on the lidar's clock?)");
     }
     pending_.pop_front();
+  }
+}
+
+void SlamSystem::deskew_heading_changes(const LaserScan& scan, const PoseBuffer& poses, const Pose2D& start,
+                                        const Pose2D& end, LaserScan* out) {
+  // The moving laser scan places beam i at the pose interpolated linearly in time between the scan's start
+  // and end poses: a constant turn rate. A controller that speeds a turn in place up or down within a scan
+  // (6 rad/s^2 over 0.2 s) leaves the heading up to ~0.03 rad off that line mid-scan, which skews the scan
+  // (measured in the maze: 0.01-0.03 rad heading errors after every turn, baked into the map by full SLAM).
+  // The pose stream (50 Hz odometry) knows the heading at each beam's time: its deviation from the line is
+  // folded into the beam's angle (the beam points along pose.theta - theta). Position deviations from the
+  // line are a few millimetres at the robot's accelerations and are left to the interpolation.
+  *out = scan;
+  const int64_t t0 = scan.start_utime(), t1 = scan.end_utime();
+  if (t1 <= t0) return;
+  const double span = static_cast<double>(t1 - t0);
+  const double turn = angle_diff(end.theta, start.theta);
+  for (std::size_t i = 0; i < scan.size(); ++i) {
+    const auto p = poses.at(scan.times[i]);
+    if (!p) continue;
+    const double alpha = static_cast<double>(scan.times[i] - t0) / span;
+    const double dev = angle_diff(p->theta, start.theta + alpha * turn);
+    out->thetas[i] = static_cast<float>(scan.thetas[i] - dev);
   }
 }
 
@@ -177,17 +232,31 @@ Pose2D SlamSystem::localize(const LaserScan& scan, const Pose2D& odom_start, con
     filter_has_map_ = true;
     filter_map_stale_ = false;
   }
+  // Full SLAM: beams that end in unmapped space at the predicted pose are scored as no-returns (the
+  // scan is still mapped whole), so they cannot pull the estimate toward poses that put them on walls
+  // already mapped (slam_ignore_unmapped_beams).
+  const LaserScan& scored = slam && params_.slam_ignore_unmapped_beams ? gate_unmapped_beams(scan, odom_start, odom_end)
+                                                                        : scan;
+  last_odom_end_ = odom_end;
   Pose2D est;
   if (slam && params_.slam_refine) {
     // update() split open: predict, weight, refine the estimate on the map, resample.
     const bool moved = filter_.predict(odom_end);
     if (!moved && weighted_once_ && params_.pf.skip_update_when_stationary) return filter_.estimate();
-    filter_.weight(scan, odom_start, odom_end);
+    filter_.weight(scored, odom_start, odom_end);
     weighted_once_ = true;
     est = refine_on_map(scan, odom_start, odom_end, filter_.estimate());
     filter_.resample_if_needed();
   } else {
-    est = filter_.update(scan, odom_start, odom_end);
+    est = filter_.update(scored, odom_start, odom_end);
+    if (slam && params_.slam_ml_estimate) {
+      // The filter's estimate (the weighted mean near the best particle) is replaced by the most likely
+      // pose of this scan on the map; a skipped (stationary) scan keeps the last one.
+      if (filter_.quality().updated) est = most_likely_pose(est);
+      else if (have_ml_estimate_) est = ml_estimate_;
+      ml_estimate_ = est;
+      have_ml_estimate_ = true;
+    }
   }
   const FilterQuality& q = filter_.quality();
   if (q.updated) {
@@ -211,6 +280,78 @@ Pose2D SlamSystem::localize(const LaserScan& scan, const Pose2D& odom_start, con
               std::fabs(d.theta) >= params_.slam_map_min_rot_rad;
   }
   return est;
+}
+
+Pose2D SlamSystem::most_likely_pose(const Pose2D& start) {
+  // Pattern search (coordinate ascent with halving steps) on the filter's own sensor model, on the scan
+  // it has just weighted, untempered. The weighted mean of a tempered cloud is the posterior's mean,
+  // which sits off the most likely pose wherever the likelihood is lopsided (a corridor's end, a
+  // doorway): in the maze's start cell by 6 mm and 6 mrad on the true map. Full SLAM maps each scan at
+  // its estimate, so such an offset is added to the map scan after scan; the most likely pose is not
+  // biased that way (within 1-2 mrad on the true map). Costs ~100 likelihood evaluations (~0.3 ms).
+  const SensorModel& sm = filter_.sensor_model();
+  Pose2D p = start;
+  double best = sm.log_likelihood(p);
+  double step_xy = params_.slam_ml_step_xy_m, step_th = params_.slam_ml_step_theta_rad;
+  for (int round = 0; round < params_.slam_ml_rounds; ++round) {
+    for (int iter = 0; iter < params_.slam_ml_max_moves; ++iter) {
+      bool moved = false;
+      for (int k = 0; k < 6; ++k) {
+        Pose2D q = p;
+        const double sign = (k % 2 == 0) ? 1.0 : -1.0;
+        if (k < 2) q.x += sign * step_xy;
+        else if (k < 4) q.y += sign * step_xy;
+        else q.theta = wrap_angle(q.theta + sign * step_th);
+        const double l = sm.log_likelihood(q);
+        if (l > best) best = l, p = q, moved = true;
+      }
+      if (!moved) break;
+    }
+    step_xy *= 0.5;
+    step_th *= 0.5;
+  }
+  // A climb that wandered off the cloud found another basin, not a refinement: keep the filter's.
+  if (distance(p, start) > params_.slam_ml_max_shift_m ||
+      std::fabs(angle_diff(p.theta, start.theta)) > params_.slam_ml_max_shift_rad) {
+    ++stats_.ml_rejected;
+    return start;
+  }
+  const Particle& b = filter_.best_particle();
+  filter_.set_particle_pose(static_cast<std::size_t>(&b - filter_.particles().data()), p);
+  return p;
+}
+
+const LaserScan& SlamSystem::gate_unmapped_beams(const LaserScan& scan, const Pose2D& odom_start,
+                                                 const Pose2D& odom_end) {
+  gated_ = scan;
+  if (!have_odom_end_) {
+    have_odom_end_ = true;
+    return gated_;
+  }
+  // The estimate this scan will most likely get: the last one moved by the odometry since.
+  const Pose2D& last = have_ml_estimate_ ? ml_estimate_ : filter_.estimate();
+  const Pose2D predicted = compose(last, relative(last_odom_end_, odom_end));
+  build_moving_scan(scan, odom_start, odom_end, MovingScanParams{1}, &rays_);
+  const GridGeometry& g = map_.geometry();
+  const float max_range = static_cast<float>(params_.pf.sensor.max_range_m);
+  const double c = std::cos(predicted.theta), sn = std::sin(predicted.theta);
+  for (std::size_t i = 0; i < rays_.size() && i < gated_.size(); ++i) {
+    const ScanRay& r = rays_[i];
+    if (!r.hit() || r.range > max_range) continue;
+    const double ex = r.origin_x + r.range * r.cos_dir, ey = r.origin_y + r.range * r.sin_dir;
+    const CellIndex cell = g.world_to_cell(predicted.x + c * ex - sn * ey, predicted.y + sn * ex + c * ey);
+    // Mapped: the end cell is known, or touches an occupied cell (a wall's unseen inside is unknown).
+    bool mapped = g.contains(cell) && map_(cell.x, cell.y) != 0;
+    for (int k = 0; k < 4 && !mapped; ++k) {
+      const int nx = cell.x + (k == 0) - (k == 1), ny = cell.y + (k == 2) - (k == 3);
+      mapped = g.contains(nx, ny) && map_(nx, ny) > 0;
+    }
+    if (!mapped) {
+      gated_.ranges[i] = 0.0f;  // no return: the same constant for every particle
+      ++stats_.beams_unmapped;
+    }
+  }
+  return gated_;
 }
 
 Pose2D SlamSystem::refine_on_map(const LaserScan& scan, const Pose2D& odom_start, const Pose2D& odom_end,

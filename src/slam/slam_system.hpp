@@ -31,6 +31,7 @@
 #include <lcmtypes/pose_xyt_t.hpp>
 
 #include "common/lcm_convert.hpp"
+#include "common/odometry_continuity.hpp"
 #include "common/pose_buffer.hpp"
 #include "slam/mapping.hpp"
 #include "slam/occupancy_grid.hpp"
@@ -62,6 +63,15 @@ struct SlamParams {
   int64_t pose_tolerance_us = 250000;
   std::size_t max_pending_scans = 100;  // scans waiting for poses beyond this are dropped, oldest first
   std::size_t pose_buffer_capacity = 20000;
+  // The moving laser scan interpolates each beam's pose at a constant rate between the scan's start and
+  // end poses; with this on, the heading at each beam's time is taken from the pose stream (odometry, or
+  // the pose input of mapping-only) instead, so a turn rate that changes within a scan does not skew it
+  // (full SLAM in the maze: heading errors of 0.01-0.03 rad after each turn in place without it).
+  bool deskew_turn_rate_changes = true;
+  // ODOMETRY that jumps further between two messages than the robot can move (a driver restart that
+  // zeroes it, a reset) is taken as a reset of its frame, not as motion: the step becomes no motion and
+  // the stream stays continuous, so the particles are not teleported (common/odometry_continuity.hpp).
+  OdometryContinuityParams odometry_continuity;
 
   // Localization and full SLAM: the particle filter and where it starts.
   ParticleFilterParams pf;
@@ -81,6 +91,25 @@ struct SlamParams {
   // 4.2 cm on obstacle, 0.45 vs 1.4 cm on drive_square) and twice as fast; on the Intel log (0.55 m and
   // 0.3 rad between scans, noisy odometry) it pays: trajectory RMSE 3.1 m instead of 21 m (--refine).
   bool slam_refine = false;
+  // Full SLAM: a beam whose end point, at the predicted pose, falls in unmapped space (an unknown cell
+  // with no occupied neighbour) is scored as a no-return. The likelihood field counts unknown space as
+  // far from walls, so such beams (new territory ahead) reward any pose that swings them onto walls
+  // already mapped; a few of them outweigh the small misfit of all the others, and in the maze that
+  // pull turned the map by ~0.002 rad per scan while driving into new corridors.
+  bool slam_ignore_unmapped_beams = true;
+  // Full SLAM: the estimate (what is published and mapped) is the most likely pose of the scan on the map,
+  // found by a pattern search on the filter's sensor model from the filter's estimate: steps of
+  // slam_ml_step_* halved slam_ml_rounds times (2 cm / 0.01 rad down to 0.6 mm / 0.3 mrad), at most
+  // slam_ml_max_moves moves per step size. A climb ending further than slam_ml_max_shift_* from the
+  // filter's estimate is discarded. The weighted mean of the particles is biased where the likelihood is
+  // lopsided, and full SLAM adds that bias to the map scan after scan (SlamSystem::most_likely_pose).
+  bool slam_ml_estimate = true;
+  double slam_ml_step_xy_m = 0.02;
+  double slam_ml_step_theta_rad = 0.01;
+  int slam_ml_rounds = 6;
+  int slam_ml_max_moves = 8;
+  double slam_ml_max_shift_m = 0.1;
+  double slam_ml_max_shift_rad = 0.1;
   ScanMatchParams slam_match;
   double slam_match_min_score = 0.3;   // below: the match is not trusted, the filter's estimate is kept
   int slam_match_beam_stride = 1;
@@ -96,6 +125,10 @@ struct SlamStats {
   int64_t poses_received = 0;
   int64_t poses_out_of_order = 0;   // not after the newest pose: ignored
   int64_t odometry_received = 0;
+  int64_t odometry_jumps = 0;        // implausible steps taken as odometry resets (no motion)
+  int64_t odometry_rejected = 0;     // odometry with a NaN or infinite field: ignored
+  int64_t odometry_out_of_order = 0; // not after the newest odometry (a duplicate, or time went backwards): ignored
+  int64_t scans_out_of_order = 0;    // utime not after the previous scan's (time went backwards): dropped
   int64_t maps_published = 0;
   int64_t hits_outside_map = 0;     // end points clipped at the map edge
   int64_t beams_from_outside = 0;   // beams whose origin was outside the map
@@ -107,6 +140,8 @@ struct SlamStats {
   int64_t scans_mapped = 0;         // full SLAM: scans added to the map
   int64_t particles_published = 0;
   int64_t matches_accepted = 0, matches_rejected = 0;  // full SLAM scan-to-map refinement
+  int64_t ml_rejected = 0;          // full SLAM: most-likely-pose climbs that went too far (filter's kept)
+  int64_t beams_unmapped = 0;       // full SLAM: beams scored as no-returns (end in unmapped space)
   int64_t resamples = 0, injected = 0;
   double sum_log_likelihood_per_beam = 0;  // over filter updates (mean = sum / filter_updates)
   double min_effective_sample_size = 0;
@@ -141,12 +176,19 @@ class SlamSystem {
   const std::vector<TimedPose>& trajectory() const { return trajectory_; }
   const ParticleFilter& filter() const { return filter_; }
 
+  // A copy of `scan` whose beam angles carry the pose stream's heading deviation, at each beam's time,
+  // from the constant-rate interpolation between start and end (SlamParams::deskew_turn_rate_changes).
+  static void deskew_heading_changes(const LaserScan& scan, const PoseBuffer& poses, const Pose2D& start,
+                                     const Pose2D& end, LaserScan* out);
+
  private:
   void process_ready(int64_t event_utime, bool at_end);
   void process_scan(const LaserScan& scan, const Pose2D& start, const Pose2D& end, int64_t event_utime);
   // Localization / full SLAM: the estimate at the scan's end from the odometry at its start and end.
   Pose2D localize(const LaserScan& scan, const Pose2D& odom_start, const Pose2D& odom_end, bool* map_it);
   void map_scan(const LaserScan& scan, const Pose2D& start, const Pose2D& end);
+  Pose2D most_likely_pose(const Pose2D& start);
+  const LaserScan& gate_unmapped_beams(const LaserScan& scan, const Pose2D& odom_start, const Pose2D& odom_end);
   Pose2D refine_on_map(const LaserScan& scan, const Pose2D& odom_start, const Pose2D& odom_end, const Pose2D& estimate);
   void publish_particles(int64_t utime, int64_t event_utime);
   void publish_map(int64_t utime, int64_t event_utime);
@@ -158,6 +200,7 @@ class SlamSystem {
   OccupancyGrid map_;
   PoseBuffer poses_;      // the pose input (mapping-only)
   PoseBuffer odometry_;   // for the action model of localization and full SLAM
+  OdometryContinuity odometry_continuity_;  // odometry resets become no motion
   ParticleFilter filter_;
   std::vector<TimedPose> trajectory_;
   Pose2D last_mapped_pose_;
@@ -171,8 +214,16 @@ class SlamSystem {
   std::vector<ScanRay> rays_;
   std::vector<Point2f> points_;
   std::deque<LaserScan> pending_;
+  LaserScan gated_;                // full SLAM: the scan as scored (beams into unmapped space dropped)
+  Pose2D last_odom_end_;
+  Pose2D ml_estimate_;             // full SLAM: the last most likely pose (slam_ml_estimate)
+  bool have_ml_estimate_ = false;           // full SLAM: the odometry at the previous scan's end
+  bool have_odom_end_ = false;
+  LaserScan deskewed_;             // the scan being processed, beam angles corrected (reused buffer)
   int64_t last_scan_msg_utime_ = 0;
   bool have_scan_ = false;
+  int64_t last_accepted_scan_utime_ = 0;  // utime of the newest scan taken (scans must move forward)
+  bool have_accepted_scan_ = false;
   int64_t last_map_utime_ = 0;
   bool map_dirty_ = false;
   std::vector<std::string> warned_;

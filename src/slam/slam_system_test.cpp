@@ -143,3 +143,38 @@ TEST(SlamSystem, BadModeParametersAreRejected) {
   p.map_geometry.width = 0;
   EXPECT_THROW(SlamSystem(p, {}), std::invalid_argument);
 }
+
+// A turn that speeds up within a scan: the pose stream's heading at each beam's time, not the constant-rate
+// line between the scan's start and end poses, must end up in the beam's direction (pose.theta - theta).
+TEST(SlamSystem, BeamAnglesFollowTheHeadingOfThePoseStreamWithinAScan) {
+  LaserScan scan;
+  scan.utime = 1'000'200'000;
+  const int n = 11;
+  for (int i = 0; i < n; ++i) {
+    scan.ranges.push_back(1.0f);
+    scan.thetas.push_back(static_cast<float>(0.5 * i));
+    scan.times.push_back(1'000'000'000 + i * 20'000);
+  }
+  // Heading 2 * t^2 (t in s from the scan's start): 0 -> 0.08 rad over 0.2 s, accelerating.
+  PoseBuffer poses;
+  for (int k = -2; k <= 12; ++k) {
+    const double t = k * 0.02;
+    ASSERT_TRUE(poses.add({1'000'000'000 + k * 20'000, {0.0, 0.0, 2.0 * t * t * (t > 0 ? 1.0 : -1.0)}}));
+  }
+  const Pose2D start = *poses.at(scan.start_utime()), end = *poses.at(scan.end_utime());
+  LaserScan out;
+  SlamSystem::deskew_heading_changes(scan, poses, start, end, &out);
+  ASSERT_EQ(out.size(), scan.size());
+  for (int i = 0; i < n; ++i) {
+    const double t = i * 0.02, alpha = t / 0.2;
+    const double line = start.theta + alpha * (end.theta - start.theta), truth = 2.0 * t * t;
+    // The beam's world direction with the constant-rate heading and the corrected angle equals the one
+    // with the true heading and the original angle.
+    EXPECT_NEAR(line - out.thetas[i], truth - scan.thetas[i], 1e-5) << "beam " << i;
+    EXPECT_EQ(out.ranges[i], scan.ranges[i]);
+    EXPECT_EQ(out.times[i], scan.times[i]);
+  }
+  // The scan's ends sit on the line: unchanged there.
+  EXPECT_NEAR(out.thetas.front(), scan.thetas.front(), 1e-6);
+  EXPECT_NEAR(out.thetas.back(), scan.thetas.back(), 1e-6);
+}

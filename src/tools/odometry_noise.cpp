@@ -33,7 +33,10 @@ OdometryMotion sample_odometry_motion(const OdometryMotion& m, const OdometryNoi
     if (variance <= 0.0) return 0.0;
     return std::normal_distribution<double>(0.0, std::sqrt(variance))(rng);
   };
-  const double r1 = m.rot1 * m.rot1, t2 = m.trans * m.trans, r2 = m.rot2 * m.rot2;
+  const bool turn_in_place = std::abs(m.trans) < p.turn_in_place_below_m;
+  const double rot1 = turn_in_place ? 0.0 : m.rot1;
+  const double rot2 = turn_in_place ? m.rot1 + m.rot2 : m.rot2;
+  const double r1 = rot1 * rot1, t2 = m.trans * m.trans, r2 = rot2 * rot2;
   OdometryMotion n;
   n.rot1 = m.rot1 - sample(p.alpha1 * r1 + p.alpha2 * t2);
   n.trans = m.trans - sample(p.alpha3 * t2 + p.alpha4 * r1 + p.alpha4 * r2);

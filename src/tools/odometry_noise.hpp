@@ -19,6 +19,13 @@ struct OdometryNoiseParams {
   double scale_error = 0.01;          // odometry reports (1 + scale_error) x the true distance
   double heading_bias_per_m = 0.005;  // extra counter-clockwise rotation (rad) per metre travelled
   double min_translation_m = 1e-4;    // below this the heading of travel is undefined: pure rotation
+  // A motion shorter than this gets the noise of a turn in place (rot1 = 0, rot2 = the whole turn),
+  // as AMCL's differential model does for short moves (it uses 1 cm). Why: between poses a few cm
+  // apart the direction of travel is the jitter of the poses, so rot1 and rot2 can be +-90 degrees
+  // while the robot turned 30; PR table 5.6 would then draw translation noise from those two fake
+  // turns (alpha4 (rot1^2 + rot2^2)) and give metres of error for a 2 cm move, which no wheel does.
+  // The mean motion is still the exact one; only the variances change.
+  double turn_in_place_below_m = 0.05;
 };
 
 // A motion decomposed as PR section 5.4 does: turn rot1, drive trans, turn rot2.
@@ -34,7 +41,8 @@ OdometryMotion odometry_motion(const Pose2D& from, const Pose2D& to, double min_
 // The pose reached from p by the motion m.
 Pose2D apply_odometry_motion(const Pose2D& p, const OdometryMotion& m);
 // One noisy odometry reading of the true motion m (PR table 5.6 lines 2-4, sample() Gaussian with the
-// given variance), then the systematic drift: trans scaled by (1 + scale_error) and
+// given variance; the variances of a motion shorter than turn_in_place_below_m are those of a turn in
+// place), then the systematic drift: trans scaled by (1 + scale_error) and
 // heading_bias_per_m * |trans| added to rot2.
 OdometryMotion sample_odometry_motion(const OdometryMotion& m, const OdometryNoiseParams& p, std::mt19937& rng);
 

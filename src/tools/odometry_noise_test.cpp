@@ -88,6 +88,32 @@ TEST(SampleOdometryMotion, TranslationNoiseHasTheModelsVariance) {
   EXPECT_NEAR(std::sqrt(sr2 / n - mr * mr), 0.02, 0.001);
 }
 
+TEST(SampleOdometryMotion, AShortMoveGetsTheNoiseOfATurnInPlace) {
+  // A 2 cm sideways jitter during a 30 degree turn decomposes as rot1 = 90 deg, rot2 = -60 deg. The
+  // translation noise must come from the 30 degree turn (alpha4 * turn^2), not from the two fake
+  // turns (alpha4 * (rot1^2 + rot2^2), 3.8 times larger in variance).
+  OdometryNoiseParams p = no_noise();
+  p.alpha4 = 0.01;  // translation std 0.1 m per rad of turn
+  const OdometryMotion truth = odometry_motion({0, 0, 0}, {0.0, 0.02, deg2rad(30.0)});
+  ASSERT_NEAR(truth.rot1, deg2rad(90.0), 1e-9);
+  std::mt19937 rng(5);
+  const int n = 20000;
+  double st = 0, st2 = 0;
+  for (int i = 0; i < n; ++i) {
+    const double t = sample_odometry_motion(truth, p, rng).trans;
+    st += t;
+    st2 += t * t;
+  }
+  const double mt = st / n;
+  EXPECT_NEAR(mt, 0.02, 0.003);  // the mean motion stays the exact one
+  EXPECT_NEAR(std::sqrt(st2 / n - mt * mt), 0.1 * deg2rad(30.0), 0.003);
+  // With the threshold off, the PR decomposition's own turns set the variance.
+  p.turn_in_place_below_m = 0.0;
+  double s2 = 0;
+  for (int i = 0; i < n; ++i) s2 += std::pow(sample_odometry_motion(truth, p, rng).trans - 0.02, 2);
+  EXPECT_NEAR(std::sqrt(s2 / n), 0.1 * std::hypot(deg2rad(90.0), deg2rad(60.0)), 0.005);
+}
+
 TEST(OdometrySynthesizer, SystematicDriftGrowsWithDistance) {
   OdometryNoiseParams p = no_noise();
   p.scale_error = 0.02;

@@ -41,6 +41,9 @@ botlab_add_fuzz_target(msg_robot_path SOURCES fuzz_msg_robot_path.cpp LIBS botla
 botlab_add_fuzz_target(msg_particles SOURCES fuzz_msg_particles.cpp LIBS botlab_common)
 botlab_add_fuzz_target(msg_motor_command SOURCES fuzz_msg_motor_command.cpp LIBS botlab_common)
 botlab_add_fuzz_target(msg_exploration_status SOURCES fuzz_msg_exploration_status.cpp LIBS botlab_common)
+botlab_add_fuzz_target(msg_timestamp SOURCES fuzz_msg_timestamp.cpp LIBS botlab_common)
+botlab_add_fuzz_target(msg_encoder SOURCES fuzz_msg_encoder.cpp LIBS botlab_common)
+botlab_add_fuzz_target(msg_imu SOURCES fuzz_msg_imu.cpp LIBS botlab_common)
 # Readers other issues own: the A* poses file, the CARMEN importer and its gzip line reader.
 botlab_add_fuzz_target(poses_file SOURCES fuzz_poses_file.cpp LIBS botlab_planning)
 botlab_add_fuzz_target(carmen_import SOURCES fuzz_carmen_import.cpp LIBS botlab_logtools)

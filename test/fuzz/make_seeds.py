@@ -14,6 +14,8 @@ sys.path.insert(0, os.path.join(build, "gen", "python"))
 import lcm  # noqa: E402
 from exploration_status_t import exploration_status_t  # noqa: E402
 from lidar_t import lidar_t  # noqa: E402
+from mbot_encoder_t import mbot_encoder_t  # noqa: E402
+from mbot_imu_t import mbot_imu_t  # noqa: E402
 from mbot_motor_command_t import mbot_motor_command_t  # noqa: E402
 from occupancy_grid_t import occupancy_grid_t  # noqa: E402
 from odometry_t import odometry_t  # noqa: E402
@@ -21,6 +23,7 @@ from particle_t import particle_t  # noqa: E402
 from particles_t import particles_t  # noqa: E402
 from pose_xyt_t import pose_xyt_t  # noqa: E402
 from robot_path_t import robot_path_t  # noqa: E402
+from timestamp_t import timestamp_t  # noqa: E402
 
 # lcm-gen 1.3.1 writes `import pose_xyt_t` (the module) in types that nest another type, then uses
 # it as the class: point those names at the classes.
@@ -100,6 +103,19 @@ st = exploration_status_t()
 st.utime, st.team_number, st.state, st.status = 10, 1, 1, 0
 st.has_target, st.target_x, st.target_y = True, 1.0, -2.0
 put("msg_exploration_status", "exploring", st.encode())
+ts = timestamp_t()
+ts.utime = 1234567890
+put("msg_timestamp", "timesync", ts.encode())
+ts.utime = -(2 ** 63)  # the most negative stamp: its offset from a local clock overflows int64
+put("msg_timestamp", "most_negative", ts.encode())
+ts.utime = 2 ** 63 - 1
+put("msg_timestamp", "most_positive", ts.encode())
+enc = mbot_encoder_t()
+enc.utime, enc.leftticks, enc.rightticks, enc.left_delta, enc.right_delta = 10, 1000, -1000, 5, -5
+put("msg_encoder", "encoders", enc.encode())
+imu = mbot_imu_t()
+imu.utime, imu.gyro, imu.accel, imu.mag, imu.tb_angles, imu.temp = 10, [0.1, 0.2, 0.3], [0, 0, 9.8], [1, 0, 0], [0, 0, 1.5], 25.0
+put("msg_imu", "imu", imu.encode())
 
 # a small LCM log: known channels, an unknown one, a scan with bad beams, a pose where a scan belongs
 log_path = os.path.join(here, "corpus", "lcm_log", "small.log")

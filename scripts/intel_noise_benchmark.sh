@@ -1,0 +1,111 @@
+#!/usr/bin/env bash
+# The corrected Intel Research Lab log (../shared/datasets/intel-corrected.log.gz, CARMEN; issues 4 and 5)
+# imported with carmen2lcm --odom-noise at two noise levels x three seeds, scored against its corrected
+# poses (TRUE_POSE) with slam_eval (absolute trajectory error after aligning the start), each result
+# next to the same log's odometry error:
+#  (1) graph SLAM (build/bin/graph_slam: scan matching + pose graph + loop closing), default settings;
+#      target: RMSE at least 5x smaller than odometry's;
+#  (2) Monte Carlo localization (slam_main --localization-only) in the map built from the corrected
+#      poses (slam_main --mapping-only --pose-channel TRUE_POSE); target: mean position error <= 10 cm;
+#  (3) with INTEL_PF_SLAM=1 also the particle-filter full SLAM of slam_main (--refine), for comparison.
+# Usage: scripts/intel_noise_benchmark.sh [BUILD_DIR (default build)] [WORK_DIR (default out/intel_noise)]
+set -euo pipefail
+ROOT="$(cd "$(dirname "$0")/.." && pwd)"
+BUILD="$(cd "${1:-$ROOT/build}" && pwd)"
+WORK="${2:-$ROOT/out/intel_noise}"
+SHARED="${BOTLAB_SHARED_DIR:-$(dirname "$ROOT")/shared}"
+[[ -d "$SHARED" ]] || SHARED=/work/shared
+ILOG="$SHARED/datasets/intel-corrected.log.gz"
+[[ -f "$ILOG" ]] || { echo "intel_noise_benchmark: $ILOG not found" >&2; exit 1; }
+SLAM="$BUILD/src/slam/slam_main"
+GS="$BUILD/bin/graph_slam"
+EVAL="$BUILD/bin/slam_eval"
+C2L="$BUILD/bin/carmen2lcm"
+L2T="$BUILD/bin/log2tum"
+for t in "$SLAM" "$GS" "$EVAL" "$C2L" "$L2T"; do
+  [[ -x "$t" ]] || { echo "intel_noise_benchmark: $t is not built" >&2; exit 1; }
+done
+mkdir -p "$WORK"
+
+# Noise levels: carmen2lcm --odom-noise A1,A2,A3,A4 (PR table 5.6) plus its default drift (1% scale,
+# 0.005 rad/m heading bias). The Intel moves 0.55 m / 0.31 rad between scans, so even "low" gives
+# step errors of 0.1 m / 6 deg (median) and "high" 0.24 m / 12 deg, up to 1.7 m / 98 deg.
+# How these compare with the real robot: scripts/intel_odometry_noise.py fits the alphas to the raw Intel
+# odometry (graph_slam's trajectory on the raw bag as truth) and gives 0.0025,0.0049,0.0273,0.0027: its
+# heading noise per metre (alpha2) is half of "low"'s and a tenth of "high"'s. "real" is that fit; "high"
+# is a stress level ten times noisier in heading than the robot was.
+LEVELS=(low:0.01,0.01,0.01,0.01 real:0.0025,0.0049,0.0273,0.0027 high:0.05,0.05,0.05,0.05)
+SEEDS=(1 2 3)
+
+# Localization settings for this log (slam_main's defaults are tuned for the Mbot's 5 cm / 5 Hz steps):
+#  - 10 cm cells and a 10 cm hit spread: the corrected poses are good to a few cm, not to 5 cm cells;
+#  - action noise alpha1..4 = 0.2: the synthetic odometry's error comes from the true motion's
+#    rot1/trans/rot2, which at the Intel's turns in place (2 cm, 30 deg) is up to 1.7 m and 60 deg in one
+#    step, while the filter sees the noisy reading; with alphas 0.05 (the generating values) the cloud
+#    misses such steps and 2 of 3 high-noise seeds diverge; 0.2 covers them;
+#  - 3000 particles: the wider cloud needs more particles to keep the estimate within 10 cm (1000: one
+#    high-noise seed at 27 cm mean).
+LOC=(--map-width 80 --map-height 80 --map-resolution 0.1 --sigma-hit 0.1
+     --alpha1 0.2 --alpha2 0.2 --alpha3 0.2 --alpha4 0.2 --num-particles 3000 --particles-every 0 --no-progress -q)
+# Particle-filter SLAM settings (section 3 only), as the earlier benchmark ran it.
+PF=(--map-width 80 --map-height 80 --map-resolution 0.1 --sigma-hit 0.1 --alpha1 0.05 --alpha2 0.05
+    --alpha3 0.05 --alpha4 0.05 --particles-every 0 --no-progress -q --refine)
+
+# score LABEL DIR LOG TARGET: one table row from slam_eval --json; TARGET is "ratio" or "mean10".
+score() {
+  "$EVAL" "$2" --log "$3" --json > "$2/eval.json"
+  python3 - "$1" "$2/eval.json" "$4" <<'PY'
+import json, sys
+label, path, target = sys.argv[1], sys.argv[2], sys.argv[3]
+j = json.load(open(path)); t = j["trajectory"]; o = j["odometry"]
+ratio = o["rmse_m"] / max(t["rmse_m"], 1e-9)
+ok = ratio >= 5 if target == "ratio" else t["mean_m"] <= 0.10
+print("%-30s mean %7.3f  RMSE %7.3f  max %7.3f m  hdg %6.2f deg | odometry RMSE %7.2f m | odom/est x%6.1f | %s"
+      % (label, t["mean_m"], t["rmse_m"], t["max_m"], t["mean_heading_deg"], o["rmse_m"], ratio,
+         "met" if ok else "NOT met"))
+PY
+}
+
+"$C2L" "$ILOG" "$WORK/clean.log" > /dev/null 2>&1
+for LEVEL in "${LEVELS[@]}"; do
+  for SEED in "${SEEDS[@]}"; do
+    N="${LEVEL%%:*}_$SEED"
+    "$C2L" --odom-noise "${LEVEL#*:}" --seed "$SEED" "$ILOG" "$WORK/$N.log" > /dev/null 2>&1
+  done
+done
+
+echo "== (1) graph_slam on the corrected Intel log with synthetic odometry noise, vs the corrected poses"
+echo "   (start aligned; target: RMSE at least 5x smaller than odometry's)"
+for LEVEL in "${LEVELS[@]}"; do
+  for SEED in "${SEEDS[@]}"; do
+    N="${LEVEL%%:*}_$SEED"
+    "$GS" --log "$WORK/$N.log" --out "$WORK/${N}_graph" > "$WORK/${N}_graph.txt"
+    score "$N (${LEVEL#*:})" "$WORK/${N}_graph" "$WORK/$N.log" ratio
+  done
+done
+
+echo "== (2) localization in the map built from the corrected poses (target: mean <= 10 cm)"
+"$SLAM" --mapping-only --pose-channel TRUE_POSE --log "$WORK/clean.log" --out "$WORK/truth_map" \
+  --map-width 80 --map-height 80 --map-resolution 0.1 --no-progress -q
+"$L2T" "$WORK/clean.log" "$WORK/truth.tum" --channel TRUE_POSE > /dev/null
+START="$(head -1 "$WORK/truth.tum" | python3 -c "import sys,math; v=list(map(float,sys.stdin.read().split())); print(v[1],v[2],2*math.atan2(v[6],v[7]))")"
+for LEVEL in "${LEVELS[@]}"; do
+  for SEED in "${SEEDS[@]}"; do
+    N="${LEVEL%%:*}_$SEED"
+    # shellcheck disable=SC2086
+    "$SLAM" --localization-only "$WORK/truth_map/map.map" --initial-pose $START --log "$WORK/$N.log" \
+      --out "$WORK/${N}_loc" "${LOC[@]}"
+    score "$N (${LEVEL#*:})" "$WORK/${N}_loc" "$WORK/$N.log" mean10
+  done
+done
+
+if [[ "${INTEL_PF_SLAM:-0}" == 1 ]]; then
+  echo "== (3) particle-filter full SLAM (slam_main --refine), for comparison (target as in 1)"
+  for LEVEL in "${LEVELS[@]}"; do
+    for SEED in "${SEEDS[@]}"; do
+      N="${LEVEL%%:*}_$SEED"
+      "$SLAM" --log "$WORK/$N.log" --out "$WORK/${N}_pf" "${PF[@]}"
+      score "$N (${LEVEL#*:})" "$WORK/${N}_pf" "$WORK/$N.log" ratio
+    done
+  done
+fi
