@@ -47,7 +47,7 @@ done
   echo "Exploration time: simulated seconds from the first EXPLORATION_STATUS to STATUS_COMPLETE. Coverage: share"
   echo "of the ground truth's reachable free cells the map knows as free. Map correlation: DESIGN.md section 6 over"
   echo "all cells known in both maps; in parentheses against the truth with its unreachable free cells (outside"
-  echo "the arena) unknown, which one-cell walls otherwise penalise for range noise pushed behind them."
+  echo "the arena) unknown. The worlds' walls are 15 cm thick, so the two agree to within a few thousandths."
   echo
   for wf in "$here"/data/worlds/*.world; do
     w=$(basename "$wf" .world)

@@ -58,8 +58,9 @@ struct ExploreResult {
   double coverage = 0.0;             // of the reachable free truth cells (map_metrics.hpp)
   double correlation = 0.0;          // map correlation against the truth (DESIGN.md 6: all cells known in both)
   // The same against the observable truth: the truth's free cells not reachable from the start (behind the
-  // outer walls, inside thick walls) made unknown. Thin (one-cell) walls get range noise pushed through them,
-  // which the plain correlation scores against "free" cells outside the arena the robot can never see.
+  // outer walls, inside thick walls) made unknown. One-cell walls get range noise pushed through them, which
+  // the plain correlation scores against "free" cells the robot can never see (the shipped worlds' walls are
+  // 15 cm thick, so there the two figures nearly agree).
   double correlation_reachable = 0.0;
   double final_distance_m = 0.0;     // true robot position to (0,0) at the end
   double final_slam_distance_m = 0.0;  // SLAM's estimate to (0,0) at the end

@@ -5,8 +5,10 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include <unistd.h>
 
@@ -28,6 +30,19 @@ template <class Msg>
 bool decode(const uint8_t* data, size_t size, Msg* msg) {
   if (size > (1u << 24)) return false;  // far beyond any message; keeps the int length honest
   return decode_message(data, static_cast<int>(size), msg);
+}
+
+// For messages no reader checks beyond decoding: when the bytes hold one Msg (trailing bytes are ignored,
+// as LCM does), it re-encodes within the input's size and to the same fingerprint and utime (16 bytes).
+template <class Msg>
+int check_round_trip(const uint8_t* data, size_t size) {
+  Msg msg;
+  if (!decode(data, size, &msg)) return 0;
+  std::vector<uint8_t> again(static_cast<std::size_t>(msg.getEncodedSize()));
+  FUZZ_CHECK(msg.encode(again.data(), 0, static_cast<int>(again.size())) == static_cast<int>(again.size()));
+  FUZZ_CHECK(again.size() <= size);
+  FUZZ_CHECK(std::memcmp(again.data(), data, 16) == 0);
+  return 0;
 }
 
 // Writes the input to a scratch file (one per process: libFuzzer's -jobs run several; removed at exit)
