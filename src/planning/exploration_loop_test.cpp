@@ -20,20 +20,7 @@ namespace {
 
 using test::TruthWorld;
 
-TruthWorld make_world(double w_m, double h_m, double ox, double oy, const std::function<bool(double, double)>& wall) {
-  GridGeometry g;
-  g.origin_x = ox;
-  g.origin_y = oy;
-  g.meters_per_cell = 0.05;
-  g.width = static_cast<int>(std::lround(w_m / 0.05));
-  g.height = static_cast<int>(std::lround(h_m / 0.05));
-  TruthWorld t;
-  t.truth = OccupancyGrid(g);
-  for (int y = 0; y < g.height; ++y)
-    for (int x = 0; x < g.width; ++x)
-      t.truth(x, y) = wall(g.cell_center_x(x), g.cell_center_y(y)) ? test::kWallLogOdds : test::kFreeLogOdds;
-  return t;
-}
+using test::make_world;
 
 // Distance from (x, y) to the nearest wall cell's square (0 inside one), within `window` cells.
 double clearance(const TruthWorld& w, double x, double y, int window = 6) {

@@ -16,21 +16,7 @@ using test::TruthWorld;
 constexpr int64_t kT0 = 1'000'000'000;
 int64_t at(double s) { return kT0 + static_cast<int64_t>(s * 1e6); }
 
-// A world on a 5 cm grid with its origin at (ox, oy); `wall(x, y)` in world metres says where walls are.
-TruthWorld make_world(double w_m, double h_m, double ox, double oy, const std::function<bool(double, double)>& wall) {
-  GridGeometry g;
-  g.origin_x = ox;
-  g.origin_y = oy;
-  g.meters_per_cell = 0.05;
-  g.width = static_cast<int>(std::lround(w_m / 0.05));
-  g.height = static_cast<int>(std::lround(h_m / 0.05));
-  TruthWorld t;
-  t.truth = OccupancyGrid(g);
-  for (int y = 0; y < g.height; ++y)
-    for (int x = 0; x < g.width; ++x)
-      t.truth(x, y) = wall(g.cell_center_x(x), g.cell_center_y(y)) ? test::kWallLogOdds : test::kFreeLogOdds;
-  return t;
-}
+using test::make_world;
 
 // A 3 m x 1.8 m room around the start, with an inner wall from the bottom that leaves a 0.6 m opening at
 // the top: the right half is hidden behind it at the start.

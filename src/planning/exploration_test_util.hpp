@@ -2,6 +2,7 @@
 // Test helpers for frontiers and exploration: grids drawn as text, a ray-casting "perfect mapper" over a
 // ground-truth grid, and a planner double (steepest descent on the frontier search's reach map).
 #include <cmath>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -58,6 +59,23 @@ struct TruthWorld {
     }
   }
 };
+
+// A world on a 5 cm grid with its origin at (ox, oy); `wall(x, y)` in world metres says where walls are.
+inline TruthWorld make_world(double w_m, double h_m, double ox, double oy,
+                             const std::function<bool(double, double)>& wall) {
+  GridGeometry g;
+  g.origin_x = ox;
+  g.origin_y = oy;
+  g.meters_per_cell = 0.05;
+  g.width = static_cast<int>(std::lround(w_m / 0.05));
+  g.height = static_cast<int>(std::lround(h_m / 0.05));
+  TruthWorld t;
+  t.truth = OccupancyGrid(g);
+  for (int y = 0; y < g.height; ++y)
+    for (int x = 0; x < g.width; ++x)
+      t.truth(x, y) = wall(g.cell_center_x(x), g.cell_center_y(y)) ? kWallLogOdds : kFreeLogOdds;
+  return t;
+}
 
 // A planner double: Dijkstra over safe cells from the start (the frontier search's reach map), then
 // steepest descent from the goal back to the start. Fails when the goal is not reachable.
