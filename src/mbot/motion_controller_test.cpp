@@ -214,18 +214,25 @@ TEST(MotionController, StopsWithoutPath) {
   EXPECT_EQ(o.w, 0.0);
 }
 
+// Gives `c` a 5 m straight path and drives it for 2 s at 25 Hz with fresh poses (t and pose advance);
+// returns the last commanded speed.
+double drive_up_to_speed(MotionController* c, int64_t* t, Pose2D* pose) {
+  c->set_path({{0, 0, 0}, {5, 0, 0}});
+  double v = 0;
+  for (int i = 0; i < 50; ++i, *t += 40000) {
+    c->set_pose({*t, *pose});
+    v = c->step(*t).v;
+    *pose = unicycle_step(*pose, v, 0, 0.04);
+  }
+  return v;
+}
+
 TEST(MotionController, EmptyPathStopsAMovingRobot) {
   ControllerParams p;
   MotionController c(p);
-  c.set_path({{0, 0, 0}, {5, 0, 0}});
   int64_t t = 0;
   Pose2D pose;
-  double v = 0;
-  for (int i = 0; i < 50; ++i, t += 40000) {
-    c.set_pose({t, pose});
-    v = c.step(t).v;
-    pose = unicycle_step(pose, v, 0, 0.04);
-  }
+  double v = drive_up_to_speed(&c, &t, &pose);
   ASSERT_GT(v, 0.3);
   c.clear_path();
   for (int i = 0; i < 20; ++i, t += 40000) {
@@ -242,15 +249,9 @@ TEST(MotionController, StopsOnStalePoseByItsOwnTimestamp) {
   ControllerParams p;
   p.pose_timeout_s = 0.5;
   MotionController c(p);
-  c.set_path({{0, 0, 0}, {5, 0, 0}});
   int64_t t = 0;
   Pose2D pose;
-  double v = 0;
-  for (int i = 0; i < 50; ++i, t += 40000) {
-    c.set_pose({t, pose});
-    v = c.step(t).v;
-    pose = unicycle_step(pose, v, 0, 0.04);
-  }
+  double v = drive_up_to_speed(&c, &t, &pose);
   ASSERT_GT(v, 0.3);
   // The last pose is kept being re-sent (a stuck link): its utime does not advance, so it ages. It is used
   // while younger than the timeout, then the robot brakes to a stop.

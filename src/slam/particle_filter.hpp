@@ -137,6 +137,7 @@ class ParticleFilter {
   const Pose2D& estimate() const { return estimate_; }
   const std::vector<Particle>& particles() const { return particles_; }
   const Particle& best_particle() const { return particles_[best_]; }
+  std::size_t best_index() const { return best_; }
   // Replaces a particle's pose (e.g. after refining the best particle by scan matching).
   void set_particle_pose(std::size_t i, const Pose2D& pose);
   const FilterQuality& quality() const { return quality_; }

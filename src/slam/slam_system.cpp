@@ -316,8 +316,7 @@ Pose2D SlamSystem::most_likely_pose(const Pose2D& start) {
     ++stats_.ml_rejected;
     return start;
   }
-  const Particle& b = filter_.best_particle();
-  filter_.set_particle_pose(static_cast<std::size_t>(&b - filter_.particles().data()), p);
+  filter_.set_particle_pose(filter_.best_index(), p);
   return p;
 }
 
@@ -372,8 +371,7 @@ Pose2D SlamSystem::refine_on_map(const LaserScan& scan, const Pose2D& odom_start
     return estimate;
   }
   ++stats_.matches_accepted;
-  const Particle& best = filter_.best_particle();
-  filter_.set_particle_pose(static_cast<std::size_t>(&best - filter_.particles().data()), m.pose);
+  filter_.set_particle_pose(filter_.best_index(), m.pose);
   return m.pose;
 }
 
