@@ -20,8 +20,9 @@ SHARED="$(dirname "$ROOT")/shared"
 [[ -d "$SHARED" ]] || SHARED=/work/shared
 SLAM="$BUILD/src/slam/slam_main"
 EVAL="$BUILD/bin/slam_eval"
+L2T="$BUILD/bin/log2tum"
 C2L="$BUILD/bin/carmen2lcm"
-for t in "$SLAM" "$EVAL" "$C2L"; do [[ -x "$t" ]] || { echo "real_data_benchmark: $t is not built" >&2; exit 1; }; done
+for t in "$SLAM" "$EVAL" "$C2L" "$L2T"; do [[ -x "$t" ]] || { echo "real_data_benchmark: $t is not built" >&2; exit 1; }; done
 mkdir -p "$WORK"
 row() {  # row LABEL DIR LOG [slam_eval flags]: one table row from slam_eval --json
   local label="$1" dir="$2" log="$3"; shift 3
@@ -92,6 +93,10 @@ if [[ -f "$MLOG" && -f "$MMAP" ]]; then
   "$EVAL" "$WORK/mbot_loc" --log "$MLOG" --truth-time-offset auto --truth-restamp --truth-follow-drift | grep '^#'
   row_a "localization on the course map (default seed; issue 4 target: mean <= 5 cm)" "$WORK/mbot_loc"
   row_a "full SLAM from scratch (default seed; issue 5 target: RMSE <= 5 cm)" "$WORK/mbot_slam"
+  # The baseline on the same run: the SLAM the robot itself ran when the log was recorded (its SLAM_POSE).
+  mkdir -p "$WORK/mbot_recorded"
+  "$L2T" "$MLOG" "$WORK/mbot_recorded/trajectory.tum" --channel SLAM_POSE
+  row_a "the robot's own SLAM_POSE, recorded in the log (baseline)" "$WORK/mbot_recorded"
   seeds_a "localization, default" --localization-only "$MMAP"
   seeds_a "localization, scans as if stamped at the start" --localization-only "$MMAP" --scan-start-offset 0
   seeds_a "full SLAM, default"

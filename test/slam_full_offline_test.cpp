@@ -73,3 +73,45 @@ TEST(SlamFullOffline, ShippedLogsWithinTheTargets) {
   }
   if (found == 0) GTEST_SKIP() << "no shipped logs in data/";
 }
+
+// Full SLAM with loop closure (SlamParams::slam_loop_closure, off by default): the shipped logs stay
+// within the same targets, closures are found on their loops, the map is rebuilt at the optimised poses
+// and DIR/trajectory_optimized.tum holds a pose per scan, also within the targets.
+TEST(SlamFullOffline, LoopClosureKeepsTheShippedLogsWithinTheTargets) {
+  int found = 0;
+  for (const char* name : {"obstacle_10mx10m_5cm", "drive_square_10mx10m_5cm"}) {
+    const std::string log = data(std::string(name) + ".log"), map = data(std::string(name) + ".map");
+    if (!fs::exists(log) || !fs::exists(map)) continue;
+    ++found;
+    SlamParams p;
+    p.mode = SlamMode::kFullSlam;
+    p.pf.seed = 3;
+    p.pf.num_particles = 300;
+    p.slam_loop_closure = true;
+    SlamRunOptions opt;
+    opt.quiet = true;
+    const std::string dir = ::testing::TempDir() + "/slam_full_loop_" + name;
+    fs::remove_all(dir);
+    opt.out_dir = dir;
+    const OfflineResult r = run_slam_offline(log, opt, p);
+    ASSERT_TRUE(r.summary["error"].is_object()) << name;
+    ASSERT_TRUE(r.summary["error_optimized"].is_object()) << name;
+    const auto& e = r.summary["error"];
+    const auto& o = r.summary["error_optimized"];
+    EXPECT_LE(e["rmse_m"].get<double>(), 0.05) << name;
+    EXPECT_LE(e["max_m"].get<double>(), 0.12) << name;
+    EXPECT_LE(o["rmse_m"].get<double>(), 0.05) << name;
+    EXPECT_LE(o["max_m"].get<double>(), 0.12) << name;
+    EXPECT_EQ(o["poses"].get<int>(), e["poses"].get<int>()) << name;
+    EXPECT_GT(r.summary["loop_closure"]["loop_closures"].get<int>(), 0) << name;
+    EXPECT_GT(r.summary["loop_closure"]["optimizations"].get<int>(), 0) << name;
+    const MapComparison c = compare_maps(r.map, load_map(map));
+    EXPECT_GE(c.correlation, 0.85) << name;
+    EXPECT_TRUE(fs::exists(dir + "/trajectory_optimized.tum")) << name;
+    std::printf("%s with loop closure: RMSE %.2f cm (optimised %.2f cm), max %.2f cm (%.2f cm), correlation %.4f, "
+                "%d closures\n",
+                name, 100 * e["rmse_m"].get<double>(), 100 * o["rmse_m"].get<double>(), 100 * e["max_m"].get<double>(),
+                100 * o["max_m"].get<double>(), c.correlation, r.summary["loop_closure"]["loop_closures"].get<int>());
+  }
+  if (found == 0) GTEST_SKIP() << "no shipped logs in data/";
+}

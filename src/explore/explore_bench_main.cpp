@@ -62,6 +62,39 @@ int main(int argc, char** argv) {
       ->capture_default_str()->group(slam_group);
   app.add_option("--sigma-hit", pf.sensor.sigma_hit_m, "sensor model: hit spread, metres")->capture_default_str()
       ->group(slam_group);
+  app.add_flag("--loop-closure,!--no-loop-closure", p.slam.slam_loop_closure,
+               "full SLAM: pose graph with loop closures, the map rebuilt at the optimised poses")
+      ->capture_default_str()->group(slam_group);
+  std::string loop_edges = slam_loop_edges_name(p.slam.slam_loop_edges);
+  app.add_option("--loop-edges", loop_edges, "loop closure: consecutive edges from 'match' or 'filter'")
+      ->capture_default_str()->check(CLI::IsMember({"match", "filter"}))->group(slam_group);
+  app.add_option("--loop-submap-nodes", p.slam.slam_loop.submap_nodes, "loop closure: nodes per submap")
+      ->capture_default_str()->check(CLI::PositiveNumber)->group(slam_group);
+  app.add_option("--loop-min-score", p.slam.slam_loop.loop_min_score, "loop closure: acceptance score")
+      ->capture_default_str()->group(slam_group);
+  app.add_option("--loop-window", p.slam.slam_loop.loop_match.window_xy_m, "loop closure: search window, +- m")
+      ->capture_default_str()->group(slam_group);
+  app.add_option("--loop-edge-sigma", p.slam.slam_loop_match_sigma_xy_m,
+                 "loop closure: consecutive-edge std. dev., m")->capture_default_str()->group(slam_group);
+  app.add_option("--loop-edge-sigma-theta", p.slam.slam_loop_match_sigma_theta_rad,
+                 "loop closure: consecutive-edge std. dev., rad")->capture_default_str()->group(slam_group);
+  app.add_option("--loop-sigma", p.slam.slam_loop.loop_sigma_xy_m, "loop closure: loop-edge std. dev., m")
+      ->capture_default_str()->group(slam_group);
+  app.add_option("--loop-sigma-theta", p.slam.slam_loop.loop_sigma_theta_rad, "loop closure: loop-edge std. dev., rad")
+      ->capture_default_str()->group(slam_group);
+  app.add_option("--loop-skip-recent", p.slam.slam_loop.loop_skip_recent_submaps,
+                 "loop closure: the newest submaps are not candidates")->capture_default_str()->group(slam_group);
+  app.add_option("--loop-slide-drop", p.slam.slam_loop.loop_min_slide_drop,
+                 "loop closure: reject matches whose score drops less than this 10 cm off")->capture_default_str()->group(slam_group);
+  app.add_flag("--loop-loosen-snaps,!--no-loop-loosen-snaps", p.slam.slam_loop_loosen_snaps,
+               "loop closure: filter edges as loose as their disagreement with odometry")->capture_default_str()->group(slam_group);
+  app.add_option("--loop-local-prior", p.slam.slam_loop_local_match.prior_sigma_xy_m,
+                 "loop closure: motion prior of the local match, m (0: none)")->capture_default_str()->group(slam_group);
+  app.add_flag("--loop-live,!--no-loop-live", p.slam.slam_loop_live_correction,
+               "loop closure: optimisations move the filter and rebuild the map (else only the optimised trajectory)")
+      ->capture_default_str()->group(slam_group);
+  app.add_option("--loop-every", p.slam.slam_loop.loop_every_nodes, "loop closure: search from every n-th node")
+      ->capture_default_str()->check(CLI::PositiveNumber)->group(slam_group);
   app.add_option("--max-turn-rate", p.controller.max_w, "controller: turn rate limit, rad/s")->capture_default_str()
       ->check(CLI::PositiveNumber);
   double prune_clearance = -1.0;
@@ -70,6 +103,7 @@ int main(int argc, char** argv) {
   app.add_flag("--events", events, "print the exploration's events");
   app.add_flag("-q,--quiet", quiet, "print only the result line");
   CLI11_PARSE(app, argc, argv);
+  p.slam.slam_loop_edges = loop_edges == "filter" ? SlamLoopEdges::kFilterDelta : SlamLoopEdges::kLocalMatch;
 
   p.explore = default_explore_settings(radius);
   if (prune_clearance >= 0.0) p.explore.planner.prune_clearance_m = prune_clearance;
@@ -88,15 +122,24 @@ int main(int argc, char** argv) {
   const std::string name = std::filesystem::path(world_path).stem().string();
   ExploreLogRecorder recorder;
   ExploreResult r;
+  nlohmann::json loop_stats;
   const auto w0 = std::chrono::steady_clock::now();
   try {
     ExploreLoop loop(std::move(world), p, out_dir.empty() ? ExploreTaps{} : recorder.taps());
     r = loop.run();
     r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+    if (loop.slam().loop_closure_ran()) {
+      const SlamStats& st = loop.slam().stats();
+      loop_stats = {{"nodes", st.graph_nodes}, {"loop_attempts", st.loop_attempts}, {"loop_closures", st.loop_closures},
+                    {"optimizations", st.optimizations}, {"local_matches_rejected", st.local_matches_rejected},
+                    {"max_correction_m", st.max_correction_m}};
+    }
     if (!out_dir.empty()) {
       std::filesystem::create_directories(out_dir);
       save_map(out_dir + "/map.map", loop.map());
       write_tum(out_dir + "/trajectory.tum", loop.slam_trajectory());
+      if (loop.slam().loop_closure_ran())
+        write_tum(out_dir + "/trajectory_optimized.tum", loop.slam().optimized_trajectory());
       write_tum(out_dir + "/truth.tum", loop.true_trajectory());
       recorder.save(out_dir + "/run.log");
     }
@@ -110,6 +153,7 @@ int main(int argc, char** argv) {
   j["world"] = world_path;
   j["slam"] = slam_mode;
   j["seed"] = seed;
+  if (!loop_stats.is_null()) j["loop_closure"] = loop_stats;
   j["odometry_error_scale"] = odo_scale;
   if (!json_path.empty()) {
     std::ofstream f(json_path);

@@ -95,6 +95,7 @@ class ExploreLoop {
   ExploreResult run();
 
   const OccupancyGrid& map() const { return slam_->map(); }
+  const SlamSystem& slam() const { return *slam_; }
   const OccupancyGrid& truth() const { return truth_; }
   // SLAM's pose at each scan (utime = the scan's end) and the true pose at the same times.
   const std::vector<TimedPose>& slam_trajectory() const { return slam_traj_; }

@@ -6,9 +6,8 @@
 namespace botlab {
 
 GraphSlam::GraphSlam(const GraphSlamParams& params)
-    : params_(params), local_matcher_(params.local_match), local_wide_matcher_(params.local_wide_match),
-      local_wide_refiner_(params.local_wide_refine), loop_matcher_(params.loop_match),
-      loop_refiner_(params.loop_refine_match) {}
+    : params_(params), loop_(params.loop), local_matcher_(params.local_match), local_wide_matcher_(params.local_wide_match),
+      local_wide_refiner_(params.local_wide_refine) {}
 
 bool GraphSlam::accepted(const ScanMatchResult& m, const Pose2D& guess) const {
   // "On the edge": within one search step of the window's border.
@@ -70,14 +69,14 @@ void GraphSlam::add_scan(const LaserScan& scan, const Pose2D& odom_start, const 
     } else {
       Pose2D estimate;
       if (!first) {
-        const Pose2D guess = compose(graph_.nodes().back(), odom_since);
+        const Pose2D guess = compose(loop_.graph().nodes().back(), odom_since);
         estimate = guess;
         // The other guesses: constant velocity (the last node step again, from the second node step
         // on).
-        const int n = static_cast<int>(graph_.nodes().size());
-        const Pose2D& last = graph_.nodes()[n - 1];
+        const int n = static_cast<int>(loop_.graph().nodes().size());
+        const Pose2D& last = loop_.graph().nodes()[n - 1];
         guesses_.assign(1, guess);
-        if (n >= 2) guesses_.push_back(compose(last, relative(graph_.nodes()[n - 2], last)));
+        if (n >= 2) guesses_.push_back(compose(last, relative(loop_.graph().nodes()[n - 2], last)));
         const ScanMatchResult m = match_local(guesses_);
         if (m.score >= params_.local_min_score) {
           estimate = m.pose;
@@ -87,18 +86,18 @@ void GraphSlam::add_scan(const LaserScan& scan, const Pose2D& odom_start, const 
         const int prev = static_cast<int>(nodes_.size()) - 1;
         const bool matched = m.score >= params_.local_min_score;
         add_node(estimate, odom_end);
-        const Pose2D z = relative(graph_.nodes()[prev], estimate);
+        const Pose2D z = relative(loop_.graph().nodes()[prev], estimate);
         const Eigen::Matrix3d info =
             !matched               ? information_from_sigmas(params_.odom_sigma_xy_m, params_.odom_sigma_theta_rad)
             : last_match_fallback_ ? information_from_sigmas(params_.fallback_sigma_xy_m, params_.fallback_sigma_theta_rad)
                                    : information_from_sigmas(params_.match_sigma_xy_m, params_.match_sigma_theta_rad);
-        graph_.add_edge({prev, prev + 1, matched ? z : odom_since, info, matched && last_match_fallback_});
+        loop_.add_edge({prev, prev + 1, matched ? z : odom_since, info, matched && last_match_fallback_});
       } else {
         add_node(estimate, odom_end);
       }
       const int node = static_cast<int>(nodes_.size()) - 1;
-      close_submap_if_full();
-      if (params_.loop_closing && node % std::max(1, params_.loop_every_nodes) == 0) try_loop_closures(node);
+      loop_.process_newest(params_.loop_closing);
+      sync_loop_stats();
       rebuild_local_map();
       rec.node = node;
       rec.from_node = relative(odom_end, odom_start);
@@ -112,7 +111,7 @@ void GraphSlam::add_scan(const LaserScan& scan, const Pose2D& odom_start, const 
     // Between nodes the pose comes from a match against the local map too: wheel odometry turns badly.
     build_moving_scan(scan, odom_start, odom_end, MovingScanParams{1}, &rays_);
     scan_end_points(rays_, params_.min_range_m, params_.max_range_m, params_.match_beam_stride, &points_);
-    const Pose2D& node_pose = graph_.nodes()[rec.node];
+    const Pose2D& node_pose = loop_.graph().nodes()[rec.node];
     guesses_.assign(1, compose(node_pose, odom_since));
     const ScanMatchResult m = match_local(guesses_);
     if (m.score >= params_.local_min_score)
@@ -122,84 +121,29 @@ void GraphSlam::add_scan(const LaserScan& scan, const Pose2D& odom_start, const 
 }
 
 void GraphSlam::add_node(const Pose2D& estimate, const Pose2D& odom_end) {
-  graph_.add_node(estimate);
+  loop_.add_node(estimate, points_);
   Node n;
   n.rays = rays_;
-  n.points = points_;
   n.odom_end = odom_end;
   nodes_.push_back(std::move(n));
   ++stats_.nodes;
 }
 
 void GraphSlam::rebuild_local_map() {
-  const int n = static_cast<int>(nodes_.size());
-  const int from = std::max(0, n - params_.local_map_nodes);
-  local_points_.clear();
-  for (int i = from; i < n; ++i) {
-    const Pose2D& p = graph_.nodes()[i];
-    const double c = std::cos(p.theta), s = std::sin(p.theta);
-    for (const auto& q : nodes_[i].points)
-      local_points_.push_back({static_cast<float>(p.x + c * q.x - s * q.y), static_cast<float>(p.y + s * q.x + c * q.y)});
-  }
+  loop_.recent_points(params_.local_map_nodes, &local_points_);
   local_map_ = MatchGrid::from_points(local_points_, params_.local_grid);
   local_wide_map_stale_ = true;
 }
 
-void GraphSlam::close_submap_if_full() {
-  const int n = static_cast<int>(nodes_.size());
-  if (n - submap_start_ < params_.submap_nodes) return;
-  Submap sm;
-  sm.first = submap_start_;
-  sm.last = n - 1;
-  const Pose2D anchor = graph_.nodes()[sm.first];
-  std::vector<Point2f> pts;
-  for (int i = sm.first; i <= sm.last; ++i) {
-    const Pose2D p = relative(anchor, graph_.nodes()[i]);
-    const double c = std::cos(p.theta), s = std::sin(p.theta);
-    for (const auto& q : nodes_[i].points)
-      pts.push_back({static_cast<float>(p.x + c * q.x - s * q.y), static_cast<float>(p.y + s * q.x + c * q.y)});
-  }
-  sm.grid = MatchGrid::from_points(pts, params_.submap_grid);
-  submaps_.push_back(std::move(sm));
-  submap_start_ = n;
-}
-
-void GraphSlam::try_loop_closures(int node) {
-  const Pose2D& x = graph_.nodes()[node];
-  const int candidates = static_cast<int>(submaps_.size()) - params_.loop_skip_recent_submaps;
-  const double r2 = params_.loop_search_radius_m * params_.loop_search_radius_m;
-  for (int s = 0; s < candidates; ++s) {
-    const Submap& sm = submaps_[s];
-    bool near = false;
-    for (int i = sm.first; i <= sm.last && !near; ++i) {
-      const Pose2D& p = graph_.nodes()[i];
-      near = (p.x - x.x) * (p.x - x.x) + (p.y - x.y) * (p.y - x.y) <= r2;
-    }
-    if (!near) continue;
-    ++stats_.loop_attempts;
-    const Pose2D& anchor = graph_.nodes()[sm.first];
-    const ScanMatchResult coarse = loop_matcher_.match(nodes_[node].points, relative(anchor, x), sm.grid);
-    if (coarse.score < params_.loop_min_coarse_score) continue;
-    const ScanMatchResult m = loop_refiner_.match(nodes_[node].points, coarse.pose, sm.grid);
-    if (m.score < params_.loop_min_score) continue;
-    graph_.add_edge({sm.first, node, m.pose,
-                     information_from_sigmas(params_.loop_sigma_xy_m, params_.loop_sigma_theta_rad), true});
-    ++stats_.loop_closures;
-    ++closures_since_opt_;
-  }
-  if (closures_since_opt_ >= params_.optimize_every_closures) {
-    graph_.optimize(params_.optimizer);
-    ++stats_.optimizations;
-    closures_since_opt_ = 0;
-  }
-}
-
 void GraphSlam::finish() {
-  if (closures_since_opt_ > 0 || stats_.optimizations == 0) {
-    graph_.optimize(params_.optimizer);
-    ++stats_.optimizations;
-    closures_since_opt_ = 0;
-  }
+  loop_.finish();
+  sync_loop_stats();
+}
+
+void GraphSlam::sync_loop_stats() {
+  stats_.loop_attempts = loop_.stats().loop_attempts;
+  stats_.loop_closures = loop_.stats().loop_closures;
+  stats_.optimizations = loop_.stats().optimizations;
 }
 
 std::vector<TimedPose> GraphSlam::trajectory() const {
@@ -207,7 +151,7 @@ std::vector<TimedPose> GraphSlam::trajectory() const {
   out.reserve(scans_.size());
   for (const auto& s : scans_) {
     if (s.node < 0) continue;
-    out.push_back({s.utime, compose(graph_.nodes()[s.node], s.from_node)});
+    out.push_back({s.utime, compose(loop_.graph().nodes()[s.node], s.from_node)});
   }
   return out;
 }
@@ -215,7 +159,7 @@ std::vector<TimedPose> GraphSlam::trajectory() const {
 OccupancyGrid GraphSlam::build_map() const {
   if (nodes_.empty()) return OccupancyGrid();
   double x0 = 1e18, x1 = -1e18, y0 = 1e18, y1 = -1e18;
-  for (const auto& p : graph_.nodes()) {
+  for (const auto& p : loop_.graph().nodes()) {
     x0 = std::min(x0, p.x), x1 = std::max(x1, p.x), y0 = std::min(y0, p.y), y1 = std::max(y1, p.y);
   }
   const double m = params_.mapping.max_range_m + 1.0, res = params_.map_meters_per_cell;
@@ -227,7 +171,7 @@ OccupancyGrid GraphSlam::build_map() const {
   g.height = static_cast<int>(std::ceil((y1 - y0 + 2 * m) / res)) + 1;
   OccupancyGrid grid(g);
   Mapper mapper(params_.mapping);
-  for (std::size_t i = 0; i < nodes_.size(); ++i) mapper.update_rays(nodes_[i].rays, graph_.nodes()[i], &grid);
+  for (std::size_t i = 0; i < nodes_.size(); ++i) mapper.update_rays(nodes_[i].rays, loop_.graph().nodes()[i], &grid);
   return grid;
 }
 

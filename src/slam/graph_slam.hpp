@@ -5,11 +5,12 @@
 //    the guess that wheel odometry gives;
 //  - a pose graph (slam/pose_graph.hpp): a node per scan that moved at least node_min_distance_m or
 //    node_min_angle_rad by odometry; edges between consecutive nodes from the scan match;
-//  - loop closing: nodes are grouped into submaps of `submap_nodes` scans, each a likelihood grid in
-//    the frame of its first node; every `loop_every_nodes`-th node is matched against finished submaps
-//    passing within loop_search_radius_m of it (by the current estimate) with a wide window, and a
-//    match scoring at least loop_min_score becomes a Huber-weighted edge; the graph is optimised
-//    after every `optimize_every_closures` closures and at the end.
+//  - loop closing (slam/loop_closer.hpp, shared with full SLAM): nodes are grouped into submaps of
+//    `submap_nodes` scans, each a likelihood grid in the frame of its first node; every
+//    `loop_every_nodes`-th node is matched against finished submaps passing within
+//    loop_search_radius_m of it (by the current estimate) with a wide window, and a match scoring at
+//    least loop_min_score becomes a Huber-weighted edge; the graph is optimised after every
+//    `optimize_every_closures` closures and at the end.
 // The first scan is the origin (0, 0, 0) (DESIGN.md section 3). A scan that makes no node gets the pose of the last node composed with the odometry since it.
 // The final map is rebuilt from the optimised poses by the shared mapper (slam/mapping.hpp).
 // Plain library: feed scans with odometry, read poses and the map.
@@ -18,6 +19,7 @@
 
 #include "common/laser_scan.hpp"
 #include "common/pose.hpp"
+#include "slam/loop_closer.hpp"
 #include "slam/mapping.hpp"
 #include "slam/moving_laser_scan.hpp"
 #include "slam/occupancy_grid.hpp"
@@ -67,23 +69,10 @@ struct GraphSlamParams {
   // Huber-weighted, so that loop closures can undo a wrong one.
   double fallback_sigma_xy_m = 0.1, fallback_sigma_theta_rad = 0.05;
   double odom_sigma_xy_m = 0.1, odom_sigma_theta_rad = 0.05;
-  // Loop closing.
+  // Loop closing (slam/loop_closer.hpp: submaps, candidate search, coarse-then-fine match, Huber edges,
+  // optimisation every few closures; its defaults were chosen on Intel).
   bool loop_closing = true;
-  int submap_nodes = 40;               // Intel: 20 and 40 equal in accuracy, 40 is 25% cheaper
-  MatchGridParams submap_grid{0.05, 0.1f, 1.0f, 1.0};
-  // Loop matches in two stages (Olson 2009's multi-resolution idea reduced to a coarse-then-fine
-  // search on one grid): a wide search at 15 cm / 1.5 deg steps without refinement, then a narrow one
-  // at 5 cm / 0.5 deg steps around its best with Gauss-Newton. ~10x fewer lookups than one fine search.
-  ScanMatchParams loop_match{1.2, 0.349, 3, 0.0262, false, 20, 0.3, 0.3};    // +-1.2 m, +-20 deg
-  ScanMatchParams loop_refine_match{0.15, 0.0524, 1, 0.00873, true, 20, 0.3, 0.3};  // +-0.15 m, +-3 deg
-  double loop_search_radius_m = 4.0;   // a submap is a candidate when one of its nodes is this close
-  int loop_every_nodes = 3;
-  int loop_skip_recent_submaps = 2;    // the submaps still overlapping the local map are not candidates
-  double loop_min_score = 0.65;        // 0.6 on Intel: 0.0957 m; 0.65: 0.0951 m (optimising every 20 closures)
-  double loop_min_coarse_score = 0.3;  // the coarse stage must reach this to be refined
-  double loop_sigma_xy_m = 0.05, loop_sigma_theta_rad = 0.02;
-  int optimize_every_closures = 4;
-  PoseGraphParams optimizer{15, 1.0, 1e-5};
+  LoopCloserParams loop;
   // Final map.
   MappingParams mapping{3, 2, 20.0f, 0.025f, false, 1};
   double map_meters_per_cell = 0.05;
@@ -109,18 +98,13 @@ class GraphSlam {
   std::vector<TimedPose> trajectory() const;
   // The occupancy grid rebuilt from the node scans at their optimised poses.
   OccupancyGrid build_map() const;
-  const PoseGraph& graph() const { return graph_; }
+  const PoseGraph& graph() const { return loop_.graph(); }
   const GraphSlamStats& stats() const { return stats_; }
 
  private:
   struct Node {
-    std::vector<ScanRay> rays;      // in the end-pose frame
-    std::vector<Point2f> points;    // matching end points (strided)
+    std::vector<ScanRay> rays;      // in the end-pose frame (its matching end points are in loop_)
     Pose2D odom_end;
-  };
-  struct Submap {
-    int first = 0, last = 0;        // node range [first, last]
-    MatchGrid grid;                 // in the frame of node `first`
   };
   struct ScanRecord {
     int64_t utime = 0;
@@ -133,24 +117,20 @@ class GraphSlam {
   ScanMatchResult match_local(const std::vector<Pose2D>& guesses);
   bool accepted(const ScanMatchResult& m, const Pose2D& guess) const;
   void rebuild_local_map();
-  void close_submap_if_full();
-  void try_loop_closures(int node);
+  void sync_loop_stats();
 
   GraphSlamParams params_;
-  PoseGraph graph_;
+  LoopCloser loop_;                 // the pose graph, the nodes' matching points, the submaps
   std::vector<Node> nodes_;
-  std::vector<Submap> submaps_;
   std::vector<ScanRecord> scans_;
   MatchGrid local_map_;
   MatchGrid local_wide_map_;        // blurred copy of local_map_, built on demand
   bool local_wide_map_stale_ = true;
-  ScanMatcher local_matcher_, local_wide_matcher_, local_wide_refiner_, loop_matcher_, loop_refiner_;
+  ScanMatcher local_matcher_, local_wide_matcher_, local_wide_refiner_;
   std::vector<ScanRay> rays_;       // scratch
   std::vector<Point2f> points_, local_points_;
   std::vector<Pose2D> guesses_;     // scratch
   bool last_match_fallback_ = false;  // match_local's result came from a fallback
-  int submap_start_ = 0;
-  int closures_since_opt_ = 0;
   GraphSlamStats stats_;
 };
 

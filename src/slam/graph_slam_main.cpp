@@ -41,12 +41,12 @@ int main(int argc, char** argv) {
   app.add_option("--node-distance", p.node_min_distance_m, "new node after this much motion (m)")->capture_default_str();
   app.add_option("--beam-stride", p.match_beam_stride, "use every n-th beam for matching")->capture_default_str();
   app.add_option("--max-range", p.max_range_m, "beams used up to this range (m)")->capture_default_str();
-  app.add_option("--loop-min-score", p.loop_min_score, "loop closure acceptance score")->capture_default_str();
-  app.add_option("--loop-radius", p.loop_search_radius_m, "loop closure search radius (m)")->capture_default_str();
-  app.add_option("--loop-every", p.loop_every_nodes, "try loop closures every n-th node")->capture_default_str();
-  app.add_option("--optimize-every", p.optimize_every_closures, "optimise after this many closures")
+  app.add_option("--loop-min-score", p.loop.loop_min_score, "loop closure acceptance score")->capture_default_str();
+  app.add_option("--loop-radius", p.loop.loop_search_radius_m, "loop closure search radius (m)")->capture_default_str();
+  app.add_option("--loop-every", p.loop.loop_every_nodes, "try loop closures every n-th node")->capture_default_str();
+  app.add_option("--optimize-every", p.loop.optimize_every_closures, "optimise after this many closures")
       ->capture_default_str();
-  app.add_option("--huber", p.optimizer.huber_delta, "Huber kernel width of loop edges (sigmas)")->capture_default_str();
+  app.add_option("--huber", p.loop.optimizer.huber_delta, "Huber kernel width of loop edges (sigmas)")->capture_default_str();
   app.add_flag("--no-match-every-scan", no_every, "scans between nodes take odometry, not a local match");
   double wide_xy = p.local_wide_match.window_xy_m, wide_theta_deg = botlab::rad2deg(p.local_wide_match.window_theta_rad);
   app.add_option("--local-accept-score", p.local_accept_score,
@@ -59,7 +59,7 @@ int main(int argc, char** argv) {
   app.add_option("--wide-xy", wide_xy, "wide local search window, +- m")->capture_default_str();
   app.add_option("--wide-theta-deg", wide_theta_deg, "wide local search window, +- degrees")->capture_default_str();
   app.add_option("--local-map-nodes", p.local_map_nodes, "nodes in the rolling local map")->capture_default_str();
-  app.add_option("--submap-nodes", p.submap_nodes, "nodes per loop-closing submap")->capture_default_str();
+  app.add_option("--submap-nodes", p.loop.submap_nodes, "nodes per loop-closing submap")->capture_default_str();
   app.add_option("--cell", p.map_meters_per_cell, "final map cell size (m)")->capture_default_str();
   botlab::add_channel_flags(app, ch);
   CLI11_PARSE(app, argc, argv);

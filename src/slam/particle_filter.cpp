@@ -292,4 +292,12 @@ void ParticleFilter::set_particle_pose(std::size_t i, const Pose2D& pose) {
   if (i < particles_.size()) particles_[i].pose = pose;
 }
 
+void ParticleFilter::transform_particles(const Pose2D& t) {
+  for (Particle& p : particles_) {
+    p.pose = compose(t, p.pose);
+    p.parent_pose = compose(t, p.parent_pose);
+  }
+  estimate_ = compose(t, estimate_);
+}
+
 }  // namespace botlab

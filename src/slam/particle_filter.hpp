@@ -140,6 +140,10 @@ class ParticleFilter {
   std::size_t best_index() const { return best_; }
   // Replaces a particle's pose (e.g. after refining the best particle by scan matching).
   void set_particle_pose(std::size_t i, const Pose2D& pose);
+  // Moves every particle (pose and parent pose) and the estimate by the rigid transform `t` of the map
+  // frame: p -> compose(t, p). Full SLAM's loop closure re-anchors the cloud this way when the map
+  // is rebuilt at optimised poses; weights and the odometry reference are unchanged.
+  void transform_particles(const Pose2D& t);
   const FilterQuality& quality() const { return quality_; }
   const SensorModel& sensor_model() const { return sensor_; }
   const ParticleFilterParams& params() const { return params_; }

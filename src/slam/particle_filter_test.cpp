@@ -167,3 +167,32 @@ TEST(ParticleFilter, WithoutObstaclesTheCloudFollowsOdometry) {
   EXPECT_NEAR(e.x, 0.2, 0.02);
   for (const Particle& q : pf.particles()) EXPECT_NEAR(q.parent_pose.x, 0.0, 1e-12);
 }
+
+TEST(ParticleFilter, TransformMovesTheWholeCloudRigidly) {
+  // Full SLAM's loop closure moves the map frame: every particle and the estimate follow, and the cloud's
+  // shape (the poses relative to each other) and the weights stay.
+  ParticleFilterParams p;
+  p.num_particles = 40;
+  ParticleFilter pf(p);
+  pf.initialize_at({1.0, 2.0, 0.5});
+  const auto before = pf.particles();
+  const Pose2D est = pf.estimate();
+  const Pose2D t{0.3, -0.2, 0.1};
+  pf.transform_particles(t);
+  ASSERT_EQ(pf.particles().size(), before.size());
+  for (std::size_t i = 0; i < before.size(); ++i) {
+    const Pose2D want = compose(t, before[i].pose), want_parent = compose(t, before[i].parent_pose);
+    EXPECT_NEAR(pf.particles()[i].pose.x, want.x, 1e-12);
+    EXPECT_NEAR(pf.particles()[i].pose.y, want.y, 1e-12);
+    EXPECT_NEAR(angle_diff(pf.particles()[i].pose.theta, want.theta), 0.0, 1e-12);
+    EXPECT_NEAR(pf.particles()[i].parent_pose.x, want_parent.x, 1e-12);
+    EXPECT_EQ(pf.particles()[i].weight, before[i].weight);
+    const Pose2D r0 = relative(before[0].pose, before[i].pose), r1 = relative(pf.particles()[0].pose, pf.particles()[i].pose);
+    EXPECT_NEAR(r0.x, r1.x, 1e-9);
+    EXPECT_NEAR(r0.y, r1.y, 1e-9);
+  }
+  EXPECT_NEAR(distance(pf.estimate(), compose(t, est)), 0.0, 1e-12);
+  // Its inverse brings it back.
+  pf.transform_particles(inverse(t));
+  EXPECT_NEAR(distance(pf.particles()[3].pose, before[3].pose), 0.0, 1e-9);
+}

@@ -36,47 +36,131 @@ MatchGrid MatchGrid::from_points(const std::vector<Point2f>& points, const Match
   geo.width = static_cast<int>(std::ceil((x1 + params.margin_m - geo.origin_x) / params.meters_per_cell)) + 1;
   geo.height = static_cast<int>(std::ceil((y1 + params.margin_m - geo.origin_y) / params.meters_per_cell)) + 1;
   OccupancyGrid occ(geo, -1);
+  std::vector<double> sums(geo.num_cells() * 6, 0.0);
   for (const auto& p : points) {
     const CellIndex c = geo.world_to_cell(p.x, p.y);
-    if (geo.contains(c)) occ(c.x, c.y) = 1;
+    if (!geo.contains(c)) continue;
+    occ(c.x, c.y) = 1;
+    // Moments relative to the cell centre (small numbers: no cancellation in the covariance).
+    const double dx = p.x - geo.cell_center_x(c.x), dy = p.y - geo.cell_center_y(c.y);
+    double* s = &sums[geo.index(c) * 6];
+    s[0] += 1, s[1] += dx, s[2] += dy, s[3] += dx * dx, s[4] += dx * dy, s[5] += dy * dy;
   }
-  g.build(occ, params);
+  g.build(occ, sums, params);
   return g;
 }
 
 MatchGrid MatchGrid::from_grid(const OccupancyGrid& grid, const MatchGridParams& params) {
   MatchGrid g;
-  g.build(grid, params);
+  // Each obstacle cell is one point at its centre.
+  std::vector<double> sums(grid.num_cells() * 6, 0.0);
+  for (std::size_t i = 0; i < grid.num_cells(); ++i)
+    if (grid.at_index(i) > 0) sums[i * 6] = 1;
+  g.build(grid, sums, params);
   return g;
 }
 
-void MatchGrid::build(const OccupancyGrid& occ, const MatchGridParams& params) {
+void MatchGrid::build(const OccupancyGrid& occ, const std::vector<double>& sums, const MatchGridParams& params) {
   DistanceFieldParams dp;
   dp.max_distance_m = params.max_distance_m;
   const DistanceField df(occ, dp);
   geo_ = occ.geometry();
   max_distance_ = params.max_distance_m;
-  dist_ = df.values();
-  like_.resize(dist_.size());
+  const std::vector<float>& dist = df.values();
+  like_.resize(dist.size());
   const float inv = 1.0f / (2.0f * params.sigma_m * params.sigma_m);
-  for (std::size_t i = 0; i < dist_.size(); ++i) like_[i] = std::exp(-dist_[i] * dist_[i] * inv);
+  for (std::size_t i = 0; i < dist.size(); ++i) like_[i] = std::exp(-dist[i] * dist[i] * inv);
+
+  // Surfels: the mean of each obstacle cell's points; the normal from the points of its 3 x 3 cells.
+  const int w = geo_.width, h = geo_.height;
+  const double res = geo_.meters_per_cell;
+  surfels_.clear();
+  nearest_.assign(geo_.num_cells(), -1);
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const double* s = &sums[geo_.index(x, y) * 6];
+      if (s[0] <= 0) continue;
+      Surfel sf;
+      sf.mx = static_cast<float>(geo_.cell_center_x(x) + s[1] / s[0]);
+      sf.my = static_cast<float>(geo_.cell_center_y(y) + s[2] / s[0]);
+      // Moments of the 3 x 3 neighbourhood about this cell's centre.
+      double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0, syy = 0;
+      for (int j = -1; j <= 1; ++j) {
+        for (int i = -1; i <= 1; ++i) {
+          if (!geo_.contains(x + i, y + j)) continue;
+          const double* t = &sums[geo_.index(x + i, y + j) * 6];
+          if (t[0] <= 0) continue;
+          const double ox = i * res, oy = j * res;  // that cell's centre relative to this one's
+          n += t[0], sx += t[1] + t[0] * ox, sy += t[2] + t[0] * oy;
+          sxx += t[3] + 2 * ox * t[1] + t[0] * ox * ox;
+          sxy += t[4] + ox * t[2] + oy * t[1] + t[0] * ox * oy;
+          syy += t[5] + 2 * oy * t[2] + t[0] * oy * oy;
+        }
+      }
+      if (n >= 3) {
+        const double mx = sx / n, my = sy / n;
+        const double cxx = sxx / n - mx * mx, cxy = sxy / n - mx * my, cyy = syy / n - my * my;
+        // Eigenvalues of the 2 x 2 covariance; a line when the small one is well below the large one.
+        const double tr = cxx + cyy, det = cxx * cyy - cxy * cxy;
+        const double disc = std::sqrt(std::max(0.0, 0.25 * tr * tr - det));
+        const double lmax = 0.5 * tr + disc, lmin = 0.5 * tr - disc;
+        if (lmax > 0 && lmin < 0.1 * lmax) {
+          // Normal: the eigenvector of lmin, orthogonal to the principal direction.
+          const double a = 0.5 * std::atan2(2 * cxy, cxx - cyy);  // principal axis angle
+          sf.nx = static_cast<float>(-std::sin(a)), sf.ny = static_cast<float>(std::cos(a));
+          sf.line = true;
+        }
+      }
+      nearest_[geo_.index(x, y)] = static_cast<int>(surfels_.size());
+      surfels_.push_back(sf);
+    }
+  }
+  // Nearest obstacle cell per cell: two raster passes propagating the neighbours' nearest surfels
+  // (Danielsson's vector propagation), by the distance from the cell centre to the surfel's mean.
+  if (surfels_.empty()) return;
+  auto d2 = [&](int cell_x, int cell_y, int k) {
+    const double dx = geo_.cell_center_x(cell_x) - surfels_[k].mx, dy = geo_.cell_center_y(cell_y) - surfels_[k].my;
+    return dx * dx + dy * dy;
+  };
+  auto relax = [&](int x, int y, const int (*nb)[2], int count) {
+    int& best = nearest_[geo_.index(x, y)];
+    double bd = best >= 0 ? d2(x, y, best) : std::numeric_limits<double>::infinity();
+    for (int q = 0; q < count; ++q) {
+      const int xx = x + nb[q][0], yy = y + nb[q][1];
+      if (!geo_.contains(xx, yy)) continue;
+      const int k = nearest_[geo_.index(xx, yy)];
+      if (k < 0 || k == best) continue;
+      const double d = d2(x, y, k);
+      if (d < bd) bd = d, best = k;
+    }
+  };
+  // Down the rows: from the row below and the left, then from the right; up the rows: mirrored.
+  static const int up_row[4][2] = {{-1, 0}, {-1, -1}, {0, -1}, {1, -1}};
+  static const int down_row[4][2] = {{1, 0}, {1, 1}, {0, 1}, {-1, 1}};
+  static const int from_right[1][2] = {{1, 0}};
+  static const int from_left[1][2] = {{-1, 0}};
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) relax(x, y, up_row, 4);
+    for (int x = w - 1; x >= 0; --x) relax(x, y, from_right, 1);
+  }
+  for (int y = h - 1; y >= 0; --y) {
+    for (int x = w - 1; x >= 0; --x) relax(x, y, down_row, 4);
+    for (int x = 0; x < w; ++x) relax(x, y, from_left, 1);
+  }
+  // Beyond max_distance a cell has no obstacle (as the distance field).
+  const double max2 = static_cast<double>(max_distance_) * max_distance_;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      int& k = nearest_[geo_.index(x, y)];
+      if (k >= 0 && d2(x, y, k) > max2) k = -1;
+    }
 }
 
-float MatchGrid::distance(double wx, double wy, double* gx, double* gy) const {
-  // Distances are sampled at cell centres: shift by half a cell for bilinear interpolation.
-  const double u = geo_.world_to_grid_x(wx) - 0.5, v = geo_.world_to_grid_y(wy) - 0.5;
-  const int i = static_cast<int>(std::floor(u)), j = static_cast<int>(std::floor(v));
-  if (i < 0 || j < 0 || i + 1 >= geo_.width || j + 1 >= geo_.height) {
-    *gx = *gy = 0;
-    return max_distance_;
-  }
-  const double fx = u - i, fy = v - j;
-  const std::size_t k = geo_.index(i, j);
-  const double d00 = dist_[k], d10 = dist_[k + 1], d01 = dist_[k + geo_.width], d11 = dist_[k + geo_.width + 1];
-  const double inv_res = 1.0 / geo_.meters_per_cell;
-  *gx = ((d10 - d00) * (1 - fy) + (d11 - d01) * fy) * inv_res;
-  *gy = ((d01 - d00) * (1 - fx) + (d11 - d10) * fx) * inv_res;
-  return static_cast<float>((d00 * (1 - fx) + d10 * fx) * (1 - fy) + (d01 * (1 - fx) + d11 * fx) * fy);
+const MatchGrid::Surfel* MatchGrid::nearest_surfel(double wx, double wy) const {
+  const CellIndex c = geo_.world_to_cell(wx, wy);
+  if (!geo_.contains(c)) return nullptr;
+  const int k = nearest_[geo_.index(c)];
+  return k < 0 ? nullptr : &surfels_[k];
 }
 
 double ScanMatcher::prior_factor(const Pose2D& pose, const Pose2D& guess) const {
@@ -172,21 +256,30 @@ ScanMatchResult ScanMatcher::match(const std::vector<Point2f>& points, const Pos
 
 Pose2D ScanMatcher::refine(const std::vector<Point2f>& points, const Pose2D& start, const MatchGrid& grid) const {
   Pose2D p = start;
-  const double maxd = params_.refine_max_distance_m;
+  const double maxd2 = params_.refine_max_distance_m * params_.refine_max_distance_m;
   for (int it = 0; it < params_.refine_iterations; ++it) {
     Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
     Eigen::Vector3d b = Eigen::Vector3d::Zero();
     const double c = std::cos(p.theta), s = std::sin(p.theta);
     int used = 0;
     for (const auto& q : points) {
-      const double wx = p.x + c * q.x - s * q.y, wy = p.y + s * q.x + c * q.y;
-      double gx, gy;
-      const double d = grid.distance(wx, wy, &gx, &gy);
-      if (d > maxd) continue;
-      // d(T p) with T = (x, y, theta): Jacobian [gx, gy, gx * dwx/dtheta + gy * dwy/dtheta].
-      const Eigen::Vector3d J(gx, gy, gx * (-s * q.x - c * q.y) + gy * (c * q.x - s * q.y));
-      H += J * J.transpose();
-      b += J * d;
+      const double rx = c * q.x - s * q.y, ry = s * q.x + c * q.y;  // the point rotated, about the pose
+      const double wx = p.x + rx, wy = p.y + ry;
+      const MatchGrid::Surfel* sf = grid.nearest_surfel(wx, wy);
+      if (sf == nullptr) continue;
+      const double ex = wx - sf->mx, ey = wy - sf->my;
+      if (ex * ex + ey * ey > maxd2) continue;
+      // d(T q)/d(x, y, theta) = [1, 0, -ry; 0, 1, rx].
+      if (sf->line) {
+        const double r = sf->nx * ex + sf->ny * ey;
+        const Eigen::Vector3d J(sf->nx, sf->ny, -sf->nx * ry + sf->ny * rx);
+        H += J * J.transpose();
+        b += J * r;
+      } else {
+        const Eigen::Vector3d Jx(1, 0, -ry), Jy(0, 1, rx);
+        H += Jx * Jx.transpose() + Jy * Jy.transpose();
+        b += Jx * ex + Jy * ey;
+      }
       ++used;
     }
     if (used < 3) break;

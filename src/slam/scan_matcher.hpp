@@ -6,9 +6,15 @@
 //     of a window in x, y, theta at coarse steps is scored by the sum of the likelihoods at the scan's
 //     end points; the points are rotated once per theta (a precomputed table) and shifted by whole
 //     cells per x, y, so a candidate costs one table lookup per point and allocates nothing;
-//  2. a local refinement by Gauss-Newton on the distance field (bilinear interpolation, so the pose is
-//     continuous, not snapped to the search steps), minimising sum d(T p_i)^2 over points within
-//     refine_max_distance_m of an obstacle.
+//  2. a local refinement by Gauss-Newton, point to line (Censi, "An ICP variant using a point-to-line
+//     metric", ICRA 2008) with the correspondences looked up in the grid: every obstacle cell keeps the
+//     mean of the points that fell in it (sub-cell, not its centre) and the normal of the points of its
+//     3 x 3 cells; every cell names its nearest obstacle cell; the refinement minimises
+//     sum (n . (T p_i - m))^2 over points within refine_max_distance_m of their m (point to point where
+//     the points around m form no line). It used to minimise the bilinear distance field, which is 0 at
+//     obstacle cell centres: an interpolated unsigned distance has its minima at the samples, so every
+//     wall was pulled to its cells' centres (a cloud matched against its own grid came back 5-8 mm and
+//     0.5 mrad off).
 // Plain library: values in, values out; scratch buffers are reused across calls.
 #include <vector>
 
@@ -41,15 +47,24 @@ class MatchGrid {
   bool empty() const { return geo_.num_cells() == 0; }
   float likelihood_at_index(std::size_t i) const { return like_[i]; }
   float likelihood_or_zero(int x, int y) const { return geo_.contains(x, y) ? like_[geo_.index(x, y)] : 0.0f; }
-  // Bilinear distance (metres) and its gradient at a world point; max_distance outside the grid.
-  float distance(double wx, double wy, double* gx, double* gy) const;
+  // The surface element of an obstacle cell: the mean of its points and, when the points of its 3 x 3
+  // cells form a line, that line's unit normal (else line = false: match it point to point).
+  struct Surfel {
+    float mx = 0, my = 0, nx = 0, ny = 0;
+    bool line = false;
+  };
+  // The surfel of the obstacle cell nearest to the cell containing a world point; nullptr outside the
+  // grid or when no obstacle lies within max_distance.
+  const Surfel* nearest_surfel(double wx, double wy) const;
   float max_distance() const { return max_distance_; }
 
  private:
-  void build(const OccupancyGrid& occ, const MatchGridParams& params);
+  // `sums` per cell: count, sum x, sum y, sum xx, sum xy, sum yy of its points (count 0: free).
+  void build(const OccupancyGrid& occ, const std::vector<double>& sums, const MatchGridParams& params);
   GridGeometry geo_;
-  std::vector<float> dist_;
   std::vector<float> like_;
+  std::vector<Surfel> surfels_;
+  std::vector<int> nearest_;  // per cell, the index in surfels_ of the nearest obstacle cell, -1 none
   float max_distance_ = 1.0f;
 };
 

@@ -51,7 +51,7 @@ void BM_LoopMatchTwoStage(benchmark::State& state) {
   const auto grid = botlab::MatchGrid::from_points(walls);
   const auto scan = scan_from(walls, {0.3, -0.2, 0.2});
   const botlab::GraphSlamParams p;
-  botlab::ScanMatcher coarse(p.loop_match), fine(p.loop_refine_match);
+  botlab::ScanMatcher coarse(p.loop.loop_match), fine(p.loop.loop_refine_match);
   for (auto _ : state) {
     const auto c = coarse.match(scan, {1.0, 0.4, 0.4}, grid);
     benchmark::DoNotOptimize(fine.match(scan, c.pose, grid));

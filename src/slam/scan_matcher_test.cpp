@@ -92,6 +92,33 @@ TEST(ScanMatcher, ConvergesWithRangeNoiseFromSeveralPoses) {
   }
 }
 
+// A cloud matched against a grid built from itself must come back at the identity (a bias here bends
+// every graph edge): walls off the cell centres (shifted, rotated), a noisy ray-cast scan, a sparse one;
+// started at the identity and at an offset within the search window.
+TEST(ScanMatcher, SelfMatchReturnsIdentity) {
+  std::vector<std::vector<Point2f>> clouds;
+  // The room moved off the cell centres by 13 mm, turned by 0.1 rad, both.
+  for (const auto& [shift, a] : std::vector<std::pair<double, double>>{{0.013, 0.0}, {0.0, 0.1}, {0.031, 0.35}}) {
+    const double c = std::cos(a), s = std::sin(a);
+    std::vector<Point2f> pts;
+    for (const auto& p : wall_points(0.01))
+      pts.push_back({static_cast<float>(c * p.x - s * p.y + shift), static_cast<float>(s * p.x + c * p.y - 0.7 * shift)});
+    clouds.push_back(pts);
+  }
+  clouds.push_back(simulate_scan({0.31, -0.42, 0.2}, 360, 0.01, 3));
+  clouds.push_back(simulate_scan({-1.07, 1.33, -1.1}, 180, 0.02, 4));
+  ScanMatcher m;
+  for (std::size_t k = 0; k < clouds.size(); ++k) {
+    const MatchGrid grid = MatchGrid::from_points(clouds[k]);
+    for (const Pose2D& guess : {Pose2D{0, 0, 0}, Pose2D{0.12, -0.08, 0.04}, Pose2D{-0.07, 0.1, -0.06}}) {
+      const auto r = m.match(clouds[k], guess, grid);
+      EXPECT_LT(std::hypot(r.pose.x, r.pose.y), 0.001) << "cloud " << k << " guess " << guess.x << ": " << r.pose.x
+                                                       << " " << r.pose.y << " " << r.pose.theta;
+      EXPECT_LT(std::fabs(r.pose.theta), 1e-4) << "cloud " << k << " guess " << guess.x << ": " << r.pose.theta;
+    }
+  }
+}
+
 TEST(ScanMatcher, WrongMapScoresLow) {
   const MatchGrid grid = MatchGrid::from_points(wall_points(0.01));
   // A scan of a 1 m circle does not fit the room anywhere near the guess.

@@ -132,6 +132,46 @@ int main(int argc, char** argv) {
       ->capture_default_str()->group(mcl);
   app.add_option("--match-window-theta", params.slam_match.window_theta_rad, "full SLAM: ... +- radians")
       ->capture_default_str()->group(mcl);
+  app.add_flag("--loop-closure,!--no-loop-closure", params.slam_loop_closure,
+               "full SLAM: pose graph with loop closures; the map is rebuilt at the optimised poses")
+      ->capture_default_str()->group(mcl);
+  std::string loop_edges = slam_loop_edges_name(params.slam_loop_edges);
+  app.add_option("--loop-edges", loop_edges,
+                 "full SLAM loop closure: consecutive edges from 'match' (scan match on a local map) or "
+                 "'filter' (the filter's estimates)")
+      ->capture_default_str()->check(CLI::IsMember({"match", "filter"}))->group(mcl);
+  app.add_flag("--loop-live,!--no-loop-live", params.slam_loop_live_correction,
+               "full SLAM loop closure: optimisations move the filter and rebuild the map (else only "
+               "trajectory_optimized.tum)")->capture_default_str()->group(mcl);
+  app.add_option("--loop-grid-cell", params.slam_loop.submap_grid.meters_per_cell,
+                 "full SLAM loop closure: submap grid cell, m")->capture_default_str()->group(mcl);
+  app.add_option("--loop-grid-sigma", params.slam_loop.submap_grid.sigma_m,
+                 "full SLAM loop closure: submap likelihood width, m")->capture_default_str()->group(mcl);
+  app.add_option("--loop-sigma", params.slam_loop.loop_sigma_xy_m, "full SLAM loop closure: loop-edge std. dev., m")
+      ->capture_default_str()->group(mcl);
+  app.add_option("--loop-sigma-theta", params.slam_loop.loop_sigma_theta_rad,
+                 "full SLAM loop closure: loop-edge std. dev., rad")->capture_default_str()->group(mcl);
+  app.add_option("--loop-slide-drop", params.slam_loop.loop_min_slide_drop,
+                 "full SLAM loop closure: reject matches whose score drops less than this 10 cm off")
+      ->capture_default_str()->group(mcl);
+  app.add_option("--loop-beam-stride", params.slam_loop_beam_stride, "full SLAM loop closure: matching beam stride")
+      ->capture_default_str()->check(CLI::PositiveNumber)->group(mcl);
+  app.add_option("--loop-edge-sigma", params.slam_loop_match_sigma_xy_m,
+                 "full SLAM loop closure: consecutive-edge std. dev., m")->capture_default_str()->group(mcl);
+  app.add_option("--loop-edge-sigma-theta", params.slam_loop_match_sigma_theta_rad,
+                 "full SLAM loop closure: consecutive-edge std. dev., rad")->capture_default_str()->group(mcl);
+  app.add_flag("--loop-loosen-snaps,!--no-loop-loosen-snaps", params.slam_loop_loosen_snaps,
+               "full SLAM loop closure: filter edges as loose as their disagreement with odometry")
+      ->capture_default_str()->group(mcl);
+  app.add_option("--loop-submap-nodes", params.slam_loop.submap_nodes, "full SLAM loop closure: nodes per submap")
+      ->capture_default_str()->check(CLI::PositiveNumber)->group(mcl);
+  app.add_option("--loop-min-score", params.slam_loop.loop_min_score, "full SLAM loop closure: acceptance score")
+      ->capture_default_str()->group(mcl);
+  app.add_option("--loop-window", params.slam_loop.loop_match.window_xy_m,
+                 "full SLAM loop closure: search window, +- metres")->capture_default_str()->group(mcl);
+  app.add_option("--loop-local-map-nodes", params.slam_loop_local_map_nodes,
+                 "full SLAM loop closure: nodes in the local map of --loop-edges match")
+      ->capture_default_str()->check(CLI::PositiveNumber)->group(mcl);
   app.add_option("--particles-every", params.particles_every_n_scans,
                  "publish SLAM_PARTICLES every N scans (0: never)")->capture_default_str()
       ->check(CLI::NonNegativeNumber)->group(mcl);
@@ -141,6 +181,7 @@ int main(int argc, char** argv) {
   add_lcm_url_flag(app, lcm_url);
   CLI11_PARSE(app, argc, argv);
   opt.progress = !no_progress;
+  params.slam_loop_edges = loop_edges == "filter" ? SlamLoopEdges::kFilterDelta : SlamLoopEdges::kLocalMatch;
 
   if (mapping_only && !localization_map.empty()) {
     std::cerr << "slam_main: --mapping-only and --localization-only exclude each other\n";

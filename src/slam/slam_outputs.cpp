@@ -94,6 +94,11 @@ nlohmann::json slam_summary(const SlamSystem& system) {
       j["slam"] = {{"map_min_trans_m", p.slam_map_min_trans_m}, {"map_min_rot_rad", p.slam_map_min_rot_rad},
                    {"refine", p.slam_refine}, {"match_min_score", p.slam_match_min_score},
                    {"matches_accepted", s.matches_accepted}, {"matches_rejected", s.matches_rejected}};
+    if (system.loop_closure_ran())
+      j["loop_closure"] = {{"edges", slam_loop_edges_name(p.slam_loop_edges)}, {"nodes", s.graph_nodes},
+                           {"loop_attempts", s.loop_attempts}, {"loop_closures", s.loop_closures},
+                           {"optimizations", s.optimizations}, {"local_matches_rejected", s.local_matches_rejected},
+                           {"max_correction_m", s.max_correction_m}};
   }
   j["scan_import"] = {{"scan_period_s", p.scan_import.scan_period_s},
                       {"measure_scan_period", p.measure_scan_period},
@@ -122,6 +127,9 @@ void add_trajectory_results(const std::string& out_dir, const SlamSystem& system
     std::filesystem::create_directories(out_dir, ec);
     const std::filesystem::path d(out_dir);
     write_tum((d / "trajectory.tum").string(), system.trajectory());
+    // Full SLAM with loop closure: the same scans at the final optimised graph (trajectory.tum is what
+    // was published live).
+    if (system.loop_closure_ran()) write_tum((d / "trajectory_optimized.tum").string(), system.optimized_trajectory());
     if (!truth.empty()) write_tum((d / "truth.tum").string(), truth);
   }
   if (truth.empty()) {
@@ -132,6 +140,11 @@ void add_trajectory_results(const std::string& out_dir, const SlamSystem& system
   std::stable_sort(sorted.begin(), sorted.end(), [](const TimedPose& a, const TimedPose& b) { return a.utime < b.utime; });
   const TrajectoryErrors e = trajectory_errors(system.trajectory(), sorted);
   const ErrorStats& st = e.stats;
+  if (system.loop_closure_ran()) {
+    const ErrorStats o = trajectory_errors(system.optimized_trajectory(), sorted).stats;
+    (*summary)["error_optimized"] = {{"poses", o.count}, {"rmse_m", o.rmse_m}, {"max_m", o.max_m},
+                                     {"rmse_heading_deg", rad2deg(o.rmse_heading_rad)}};
+  }
   (*summary)["error"] = {{"poses", st.count},
                          {"unmatched", e.unmatched},
                          {"alignment", "start (first estimate put on the truth at its time)"},

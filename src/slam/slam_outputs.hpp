@@ -39,6 +39,8 @@ void write_slam_outputs(const std::string& out_dir, const SlamSystem& system, co
 // Localization and full SLAM: the pose error of the trajectory (system.trajectory(), poses at the scans'
 // end times) against `truth` (TRUE_POSE; may be empty) as summary["error"] (slam/trajectory_metrics.hpp),
 // the filter's quality as summary["filter"]; with an out_dir also DIR/trajectory.tum and DIR/truth.tum.
+// Full SLAM with loop closure: also DIR/trajectory_optimized.tum (the final optimised graph's poses) and
+// its error as summary["error_optimized"].
 void add_trajectory_results(const std::string& out_dir, const SlamSystem& system, const std::vector<TimedPose>& truth,
                             nlohmann::json* summary);
 

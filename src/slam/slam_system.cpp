@@ -17,6 +17,14 @@ const char* slam_mode_name(SlamMode mode) {
   return "?";
 }
 
+const char* slam_loop_edges_name(SlamLoopEdges e) {
+  switch (e) {
+    case SlamLoopEdges::kFilterDelta: return "filter";
+    case SlamLoopEdges::kLocalMatch: return "match";
+  }
+  return "?";
+}
+
 namespace {
 PoseBufferParams pose_buffer_params(const SlamParams& p) {
   PoseBufferParams b;
@@ -34,7 +42,9 @@ SlamSystem::SlamSystem(const SlamParams& params, SlamOutputs outputs)
       odometry_(pose_buffer_params(params)),
       odometry_continuity_(params.odometry_continuity),
       filter_(params.pf),
-      matcher_(params.slam_match) {
+      matcher_(params.slam_match),
+      loop_(params.slam_loop),
+      local_matcher_(params.slam_loop_local_match) {
   if (params_.mode == SlamMode::kLocalizationOnly) {
     if (params_.localization_map.geometry().num_cells() == 0)
       throw std::invalid_argument("localization-only needs a map (localization_map is empty)");
@@ -80,7 +90,8 @@ void SlamSystem::on_lidar(const lidar_t& msg, int64_t event_utime) {
   ++stats_.scans_received;
   ScanImportParams ip = params_.scan_import;
   if (params_.measure_scan_period && have_scan_) {
-    const double dt = static_cast<double>(msg.utime - last_scan_msg_utime_) * 1e-6;
+    // In doubles: absurd stamps (a corrupt message) would overflow the int64 difference.
+    const double dt = (static_cast<double>(msg.utime) - static_cast<double>(last_scan_msg_utime_)) * 1e-6;
     if (dt >= params_.min_measured_period_s && dt <= params_.max_measured_period_s) ip.scan_period_s = dt;
   }
   last_scan_msg_utime_ = msg.utime;
@@ -146,6 +157,13 @@ void SlamSystem::on_odometry(const odometry_t& msg, int64_t /*event_utime*/) {
 
 void SlamSystem::finish(int64_t event_utime) {
   process_ready(event_utime, true);
+  if (loop_closure_ran() && loop_.stats().loop_closures > 0) {
+    // The closures since the last optimisation are not wasted (and the final map is rebuilt).
+    const Pose2D before = loop_.graph().nodes().back();
+    corrected_ = false;
+    if (loop_.finish()) apply_optimization(before);
+    stats_.optimizations = loop_.stats().optimizations;
+  }
   if (map_dirty_) publish_map(last_map_utime_, event_utime);
 }
 
@@ -202,8 +220,18 @@ void SlamSystem::deskew_heading_changes(const LaserScan& scan, const PoseBuffer&
   }
 }
 
-void SlamSystem::map_scan(const LaserScan& scan, const Pose2D& start, const Pose2D& end) {
-  const MappingStats ms = mapper_.update(scan, start, end, &map_);
+void SlamSystem::map_scan(const LaserScan& scan, const Pose2D& start, const Pose2D& end, const Pose2D& odom_end) {
+  const bool graph = loop_closure_ran();
+  MappingStats ms;
+  if (graph) {
+    // The same as Mapper::update, with the rays kept for rebuilding the map at optimised poses.
+    MovingScanParams mp;
+    mp.beam_stride = params_.mapping.ray_stride;
+    build_moving_scan(scan, start, end, mp, &map_rays_);
+    ms = mapper_.update_rays(map_rays_, end, &map_);
+  } else {
+    ms = mapper_.update(scan, start, end, &map_);
+  }
   stats_.hits_outside_map += ms.hits_outside;
   stats_.beams_from_outside += ms.origins_outside;
   if (ms.hits_outside > 0)
@@ -215,6 +243,94 @@ void SlamSystem::map_scan(const LaserScan& scan, const Pose2D& start, const Pose
   last_mapped_pose_ = end;
   have_mapped_ = true;
   ++stats_.scans_mapped;
+  if (graph) add_to_graph(map_rays_, end, odom_end);
+}
+
+void SlamSystem::add_to_graph(const std::vector<ScanRay>& rays, const Pose2D& pose, const Pose2D& odom_end) {
+  const int n = static_cast<int>(loop_.graph().size());
+  bool new_node = n == 0;
+  if (!new_node) {
+    const Pose2D d = relative(last_node_odom_, odom_end);
+    new_node = std::hypot(d.x, d.y) >= params_.slam_node_min_distance_m ||
+               std::fabs(d.theta) >= params_.slam_node_min_angle_rad;
+  }
+  if (new_node) {
+    scan_end_points(rays, static_cast<float>(params_.scan_import.min_range_m),
+                    static_cast<float>(params_.pf.sensor.max_range_m), params_.slam_loop_beam_stride, &node_points_);
+    new_node = n == 0 || node_points_.size() >= 10;  // too few returns to match: not a node
+  }
+  if (!new_node) {
+    const int node = n - 1;
+    mapped_scans_.push_back({rays, node, relative(loop_.graph().nodes()[node], pose)});
+    return;
+  }
+  Pose2D z;
+  Eigen::Matrix3d info = information_from_sigmas(params_.slam_loop_match_sigma_xy_m, params_.slam_loop_match_sigma_theta_rad);
+  if (n > 0) {
+    const Pose2D prev = loop_.graph().nodes()[n - 1];
+    if (params_.slam_loop_edges == SlamLoopEdges::kFilterDelta) {
+      z = relative(prev, pose);
+      if (params_.slam_loop_loosen_snaps) {
+        const Pose2D d = relative(relative(last_node_odom_, odom_end), z);
+        info = information_from_sigmas(std::max(params_.slam_loop_match_sigma_xy_m, std::hypot(d.x, d.y)),
+                                       std::max(params_.slam_loop_match_sigma_theta_rad, std::fabs(d.theta)));
+      }
+    } else {
+      const Pose2D guess = compose(prev, relative(last_node_odom_, odom_end));
+      loop_.recent_points(params_.slam_loop_local_map_nodes, &local_points_);
+      local_map_ = MatchGrid::from_points(local_points_, params_.slam_loop_local_grid);
+      const ScanMatchResult m = local_matcher_.match(node_points_, guess, local_map_);
+      if (m.score >= params_.slam_loop_local_min_score) {
+        z = relative(prev, m.pose);
+      } else {
+        z = relative(prev, guess);
+        info = information_from_sigmas(params_.slam_loop_odom_sigma_xy_m, params_.slam_loop_odom_sigma_theta_rad);
+        ++stats_.local_matches_rejected;
+      }
+    }
+  }
+  loop_.add_node(pose, node_points_);
+  if (n > 0) loop_.add_edge({n - 1, n, z, info, false});
+  last_node_odom_ = odom_end;
+  ++stats_.graph_nodes;
+  mapped_scans_.push_back({rays, n, Pose2D{}});
+  if (loop_.process_newest(true)) apply_optimization(pose);
+  stats_.loop_attempts = loop_.stats().loop_attempts;
+  stats_.loop_closures = loop_.stats().loop_closures;
+  stats_.optimizations = loop_.stats().optimizations;
+}
+
+void SlamSystem::apply_optimization(const Pose2D& newest_before) {
+  // The newest node's correction, as a transform of the map frame: x_new = t (+) x_old.
+  const Pose2D t = compose(loop_.graph().nodes().back(), inverse(newest_before));
+  stats_.max_correction_m = std::max(stats_.max_correction_m, distance(loop_.graph().nodes().back(), newest_before));
+  if (!params_.slam_loop_live_correction) return;
+  filter_.transform_particles(t);
+  if (have_ml_estimate_) ml_estimate_ = compose(t, ml_estimate_);
+  last_mapped_pose_ = compose(t, last_mapped_pose_);
+  pending_correction_ = corrected_ ? compose(t, pending_correction_) : t;
+  corrected_ = true;
+  // The map again from every mapped scan at its node's optimised pose.
+  map_ = OccupancyGrid(params_.map_geometry);
+  const auto& nodes = loop_.graph().nodes();
+  for (const MappedScan& m : mapped_scans_) mapper_.update_rays(m.rays, compose(nodes[m.node], m.from_node), &map_);
+  filter_.set_map(map_);
+  filter_has_map_ = true;
+  filter_map_stale_ = false;
+  match_grid_stale_ = true;
+  map_dirty_ = true;
+}
+
+std::vector<TimedPose> SlamSystem::optimized_trajectory() const {
+  std::vector<TimedPose> out;
+  if (!loop_closure_ran()) return out;
+  out.reserve(trajectory_.size());
+  const auto& nodes = loop_.graph().nodes();
+  for (std::size_t i = 0; i < trajectory_.size(); ++i) {
+    const int node = traj_node_[i];
+    out.push_back({trajectory_[i].utime, node < 0 ? trajectory_[i].pose : compose(nodes[node], traj_from_node_[i])});
+  }
+  return out;
 }
 
 Pose2D SlamSystem::localize(const LaserScan& scan, const Pose2D& odom_start, const Pose2D& odom_end, bool* map_it) {
@@ -385,9 +501,18 @@ void SlamSystem::process_scan(const LaserScan& scan, const Pose2D& start, const 
   if (estimated) {
     e_pose = localize(scan, start, end, &map_it);
     s_pose = compose(e_pose, relative(end, start));
-    trajectory_.push_back({scan.end_utime(), e_pose});
   }
-  if (map_it) map_scan(scan, s_pose, e_pose);
+  corrected_ = false;
+  if (map_it) map_scan(scan, s_pose, e_pose, end);
+  if (corrected_) e_pose = compose(pending_correction_, e_pose);  // a loop closure moved the map frame
+  if (estimated) {
+    trajectory_.push_back({scan.end_utime(), e_pose});
+    if (loop_closure_ran()) {
+      const int node = static_cast<int>(loop_.graph().size()) - 1;
+      traj_node_.push_back(node);
+      traj_from_node_.push_back(node < 0 ? Pose2D{} : relative(loop_.graph().nodes()[node], e_pose));
+    }
+  }
   if (stats_.scans_processed == 0) stats_.first_scan_utime = scan.utime;
   stats_.last_scan_utime = scan.utime;
   ++stats_.scans_processed;

@@ -33,6 +33,7 @@
 #include "common/lcm_convert.hpp"
 #include "common/odometry_continuity.hpp"
 #include "common/pose_buffer.hpp"
+#include "slam/loop_closer.hpp"
 #include "slam/mapping.hpp"
 #include "slam/occupancy_grid.hpp"
 #include "slam/particle_filter.hpp"
@@ -42,6 +43,15 @@ namespace botlab {
 
 enum class SlamMode { kMappingOnly, kLocalizationOnly, kFullSlam };
 const char* slam_mode_name(SlamMode mode);
+
+// Full SLAM loop closure: where the edge between consecutive pose-graph nodes comes from.
+//  - kFilterDelta: the filter's own estimates (it localizes on the global map, so when it snaps onto old
+//    walls the snap goes into the edge and the loop edges agree with it);
+//  - kLocalMatch: a scan match of the node scan against a rolling local map of the last nodes
+//    (SlamParams::slam_loop_local_map_nodes) from the odometry guess, independent of the global map, so
+//    that a snap is left to the loop edges (odometry when the match fails).
+enum class SlamLoopEdges { kFilterDelta, kLocalMatch };
+const char* slam_loop_edges_name(SlamLoopEdges e);
 
 struct SlamParams {
   SlamMode mode = SlamMode::kMappingOnly;
@@ -114,6 +124,50 @@ struct SlamParams {
   double slam_match_min_score = 0.3;   // below: the match is not trusted, the filter's estimate is kept
   int slam_match_beam_stride = 1;
   int slam_match_min_points = 20;
+
+  // Full SLAM loop closure (slam/loop_closer.hpp, the back end graph SLAM uses too): a pose-graph node
+  // per mapped scan that moved slam_node_min_* by odometry since the last node, at the filter's
+  // estimate; consecutive edges per slam_loop_edges; loop closures against old submaps. After each
+  // optimisation the map is rebuilt from the stored mapped scans at their optimised poses and the
+  // particles are moved by the correction of the newest node. The final optimised trajectory is
+  // optimized_trajectory(). Off by default: it does not beat the filter alone yet. explore_bench maze
+  // seeds 1-5, correlation 0.65/0.32/0.40/0.44/0.39 with it, 0.92/0.54/0.46/0.80/0.57 without. The loop
+  // edges (submap matches on a 5 cm grid) are less accurate than the filter: on a replayed maze run their
+  // headings were 1-3 degrees off the truth where the filter's relative poses were within 0.5, and the
+  // optimisation bends the chain of filter steps to them (RMSE 6.2 cm live, 25.9 cm optimised). Shipped
+  // logs within the targets either way (obstacle optimised 2.35 vs live 2.74 cm; drive_square 0.57 vs
+  // 0.43 cm); the real Mbot log: no closure with 20-node submaps (the loop is 52 nodes).
+  bool slam_loop_closure = false;
+  // kFilterDelta measured better everywhere (explore_bench maze seeds 1-5: kLocalMatch's scan-match chain
+  // slides along the corridors and the first optimisations moved the robot by 0.7-3.3 m, collisions;
+  // real Mbot log, optimised trajectory 9.1-9.6 cm vs 6.6-7.1 cm; obstacle log 5.4 vs 3.6 cm).
+  SlamLoopEdges slam_loop_edges = SlamLoopEdges::kFilterDelta;
+  double slam_node_min_distance_m = 0.2;
+  double slam_node_min_angle_rad = 0.0873;  // 5 degrees
+  int slam_loop_beam_stride = 2;             // matching points: every n-th beam
+  int slam_loop_local_map_nodes = 30;        // kLocalMatch: nodes in the rolling local map
+  MatchGridParams slam_loop_local_grid{0.05, 0.1f, 1.0f, 1.0};
+  ScanMatchParams slam_loop_local_match{0.3, 0.1745, 1, 0.01745, true, 20, 0.3, 0.2};  // +-0.3 m, +-10 deg
+  double slam_loop_local_min_score = 0.3;    // below: the odometry step is the edge
+  double slam_loop_match_sigma_xy_m = 0.02, slam_loop_match_sigma_theta_rad = 0.01;
+  double slam_loop_odom_sigma_xy_m = 0.1, slam_loop_odom_sigma_theta_rad = 0.05;
+  // kFilterDelta: an edge's standard deviations grow to its disagreement with odometry (the filter's step
+  // minus odometry's step), so that a snap onto old walls is a loose edge the loop closures can stretch
+  // (maze seeds 2, 3: correlation 0.318, 0.399 with it, 0.330, 0.259 without).
+  bool slam_loop_loosen_snaps = true;
+  // False: the graph is optimised but the live filter and map are left alone (the optimised poses are
+  // only in optimized_trajectory()), which separates the optimisation's accuracy from its feedback.
+  bool slam_loop_live_correction = true;
+  // The filter drifts by at most ~0.3 m before it comes back (maze, Mbot log), so the loop search is
+  // narrower than graph SLAM's (+-1.2 m, 20 deg on Intel): +-0.5 m, +-10 deg, which keeps the maze's
+  // look-alike corridors one corridor apart out of the window; smaller submaps (the maze's corridors are
+  // short). Loop matches that slide (a corridor) are rejected (loop_min_slide_drop 0.1; maze seeds 2, 3:
+  // correlation 0.330, 0.259 with the check, 0.202, 0.066 without).
+  LoopCloserParams slam_loop{20,
+                             MatchGridParams{0.05, 0.1f, 1.0f, 1.0},
+                             ScanMatchParams{0.5, 0.1745, 3, 0.0262, false, 20, 0.3, 0.3},
+                             ScanMatchParams{0.15, 0.0524, 1, 0.00873, true, 20, 0.3, 0.3},
+                             3.0, 3, 2, 0.65, 0.3, 0.05, 0.02, 4, PoseGraphParams{15, 1.0, 1e-5}, true, 0.1};
 };
 
 struct SlamStats {
@@ -142,6 +196,10 @@ struct SlamStats {
   int64_t matches_accepted = 0, matches_rejected = 0;  // full SLAM scan-to-map refinement
   int64_t ml_rejected = 0;          // full SLAM: most-likely-pose climbs that went too far (filter's kept)
   int64_t beams_unmapped = 0;       // full SLAM: beams scored as no-returns (end in unmapped space)
+  // Full SLAM loop closure.
+  int64_t graph_nodes = 0, loop_attempts = 0, loop_closures = 0, optimizations = 0;
+  int64_t local_matches_rejected = 0;  // kLocalMatch edges that fell back to odometry
+  double max_correction_m = 0;         // largest move of the newest node by an optimisation
   int64_t resamples = 0, injected = 0;
   double sum_log_likelihood_per_beam = 0;  // over filter updates (mean = sum / filter_updates)
   double min_effective_sample_size = 0;
@@ -174,6 +232,10 @@ class SlamSystem {
   // Every pose used for a processed scan, stamped with the scan's END time (the time it is valid at;
   // SLAM_POSE carries the scan's utime). Empty in mapping-only.
   const std::vector<TimedPose>& trajectory() const { return trajectory_; }
+  // Full SLAM with loop closure: the same poses at the optimised graph (each relative to the node it
+  // was attached to); empty otherwise.
+  std::vector<TimedPose> optimized_trajectory() const;
+  bool loop_closure_ran() const { return params_.mode == SlamMode::kFullSlam && params_.slam_loop_closure; }
   const ParticleFilter& filter() const { return filter_; }
 
   // A copy of `scan` whose beam angles carry the pose stream's heading deviation, at each beam's time,
@@ -186,10 +248,15 @@ class SlamSystem {
   void process_scan(const LaserScan& scan, const Pose2D& start, const Pose2D& end, int64_t event_utime);
   // Localization / full SLAM: the estimate at the scan's end from the odometry at its start and end.
   Pose2D localize(const LaserScan& scan, const Pose2D& odom_start, const Pose2D& odom_end, bool* map_it);
-  void map_scan(const LaserScan& scan, const Pose2D& start, const Pose2D& end);
+  // odom_end: the odometry at the scan's end (full SLAM's node spacing).
+  void map_scan(const LaserScan& scan, const Pose2D& start, const Pose2D& end, const Pose2D& odom_end);
   Pose2D most_likely_pose(const Pose2D& start);
   const LaserScan& gate_unmapped_beams(const LaserScan& scan, const Pose2D& odom_start, const Pose2D& odom_end);
   Pose2D refine_on_map(const LaserScan& scan, const Pose2D& odom_start, const Pose2D& odom_end, const Pose2D& estimate);
+  // Full SLAM loop closure: the node bookkeeping for a mapped scan (rays in its end-pose frame).
+  void add_to_graph(const std::vector<ScanRay>& rays, const Pose2D& pose, const Pose2D& odom_end);
+  // After an optimisation: move the filter by the newest node's correction, rebuild the map.
+  void apply_optimization(const Pose2D& newest_before);
   void publish_particles(int64_t utime, int64_t event_utime);
   void publish_map(int64_t utime, int64_t event_utime);
   void warn_once(const std::string& key, const std::string& text);
@@ -228,6 +295,23 @@ class SlamSystem {
   bool map_dirty_ = false;
   std::vector<std::string> warned_;
   SlamStats stats_;
+  // Full SLAM loop closure.
+  struct MappedScan {
+    std::vector<ScanRay> rays;  // in the end-pose frame
+    int node = 0;               // the node it is attached to
+    Pose2D from_node;           // its end pose in that node's frame
+  };
+  LoopCloser loop_;
+  std::vector<MappedScan> mapped_scans_;
+  std::vector<int> traj_node_;        // per trajectory_ entry: its node (-1: before the first)
+  std::vector<Pose2D> traj_from_node_;
+  Pose2D last_node_odom_;             // odometry at the newest node
+  ScanMatcher local_matcher_;
+  MatchGrid local_map_;
+  std::vector<Point2f> local_points_, node_points_;
+  std::vector<ScanRay> map_rays_;
+  Pose2D pending_correction_;         // set by an optimisation during map_scan, applied in process_scan
+  bool corrected_ = false;
 };
 
 }  // namespace botlab

@@ -128,6 +128,21 @@ TEST(SlamSystem, ScansStampedAtOnceAreSpreadOverTheMeasuredPeriod) {
   EXPECT_DOUBLE_EQ(s.stats().last_scan_period_s, 0.2);
 }
 
+TEST(SlamSystem, AbsurdScanStampsDoNotOverflowThePeriod) {
+  // Stamps 1e19 us apart: their int64 difference would overflow (undefined; the sanitizer build
+  // traps it); the gap is just not a scan period, and the next normal step is measured again.
+  Recorder rec;
+  SlamSystem s(SlamParams{}, rec.outputs());
+  s.on_lidar(scan_msg(-5000000000000000000LL, 100), 0);
+  s.on_lidar(scan_msg(5000000000000000000LL, 100), 0);
+  s.on_lidar(scan_msg(-5000000000000000000LL, 100), 0);  // and backwards
+  EXPECT_EQ(s.stats().scans_received, 3);
+  s.on_lidar(scan_msg(1000000, 100), 0);  // from an absurd stamp: a gap, the default period
+  EXPECT_DOUBLE_EQ(s.stats().last_scan_period_s, 0.2);
+  s.on_lidar(scan_msg(1075000, 100), 0);
+  EXPECT_DOUBLE_EQ(s.stats().last_scan_period_s, 0.075);
+}
+
 TEST(SlamSystem, BadModeParametersAreRejected) {
   SlamParams p;
   p.mode = SlamMode::kLocalizationOnly;  // without a map

@@ -120,7 +120,7 @@ struct Stage {
 
 int main(int argc, char** argv) {
   CLI::App app{"slam_eval: trajectory error (vs TRUE_POSE, start aligned) and map quality of a slam_main output"};
-  std::string dir, log_path, truth_map, offset_arg;
+  std::string dir, log_path, truth_map, offset_arg, traj_arg;
   bool json = false, no_align = false, restamp = false, best_fit = false, follow_drift = false;
   ChannelNames ch;
   app.add_option("DIR", dir, "slam_main --out directory (trajectory.tum, map.map)")->required()
@@ -141,6 +141,8 @@ int main(int argc, char** argv) {
                "in 3 s windows (a drifting lag; applied on the re-stamped truth with --truth-restamp)");
   app.add_flag("--best-fit", best_fit,
                "ALSO report every row after the least-squares rigid alignment (Umeyama; evo_ape -a)");
+  app.add_option("--trajectory", traj_arg,
+                 "the estimate to score, a TUM file (default DIR/trajectory.tum; e.g. DIR/trajectory_optimized.tum)");
   app.add_flag("--json", json, "print JSON instead of text");
   app.add_flag("--no-align", no_align,
                "score in the log's frame without aligning the start (localization on a map in the truth's "
@@ -149,10 +151,11 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   try {
-    const std::string traj_path = dir + "/trajectory.tum";
+    const std::string traj_path = traj_arg.empty() ? dir + "/trajectory.tum" : traj_arg;
     if (!fs::exists(traj_path))
       throw std::runtime_error(traj_path + ": missing (made by slam_main in localization or full SLAM mode)");
     const std::vector<TimedPose> est = read_tum(traj_path);
+    if (est.empty()) throw std::runtime_error(traj_path + ": no pose in the trajectory (empty file?)");
     std::vector<TimedPose> truth, odom;
     std::vector<std::pair<int64_t, double>> gyro;
     LogReader reader(log_path);
@@ -187,6 +190,9 @@ int main(int argc, char** argv) {
     if (no_align) out["alignment"] = "none: the estimate and odometry as logged, in the truth's frame";
     const std::vector<TimedPose> odom_at_est = resample(odom, est);
     const TrajectoryErrors e = trajectory_errors(est, truth, p);
+    if (e.per_pose.empty())
+      throw std::runtime_error(traj_path + ": none of its " + std::to_string(est.size()) + " poses lies within the time span of " +
+                               ch.true_pose + " in " + log_path + " (a trajectory of another log?)");
     const TrajectoryErrors o = trajectory_errors(odom_at_est, truth, p);
     out["trajectory"] = stats_json(e);
     out["odometry"] = odom.empty() ? nlohmann::json(nullptr) : stats_json(o);
