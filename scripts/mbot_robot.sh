@@ -3,6 +3,7 @@
 # the robot; the laptop runs scripts/mbot_laptop.sh (motion_planner, botgui).
 #
 #   scripts/mbot_robot.sh [--lcm-url URL] [--build DIR] [--mapping-only] [--map FILE.map] [--pose-time-offset S]
+#                         [--behind-weight W]
 #
 # --lcm-url: default udpm://239.255.76.67:7667?ttl=0 (this host only). Robot and laptop on ONE network:
 #   pass a URL whose ttl is 1 yourself (on both sides; see the README). Across networks
@@ -10,6 +11,9 @@
 # --map FILE.map: localization only on a known map instead of full SLAM.
 # --pose-time-offset: the controller's offset of SLAM_POSE times (default 0.2 s: a real lidar driver stamps
 #   the scan's start while SLAM estimates the pose at its end; 0 for drivers that stamp the end, as mbot_sim).
+# --behind-weight: slam_main's sensor-model weight of end points behind a mapped wall's surface (default 0.1 here,
+#   1 in slam_main). The real Mbot's lidar reads long near walls: on the real log full SLAM scores 6.4-6.6 cm
+#   RMSE at 0.1 and 9.5-10.7 cm at 1 (scripts/real_data_benchmark.sh); the simulator's exact lidar wants 1.
 #
 # Sensors and motors: this project has NO Mbot drivers (no RPLidar driver, no firmware serial bridge). Start
 # your own: they must publish LIDAR (lidar_t), ODOMETRY (odometry_t), MBOT_ENCODERS, MBOT_TIMESYNC and obey
@@ -18,6 +22,7 @@
 set -u
 here="$(cd "$(dirname "$0")/.." && pwd)"
 url="udpm://239.255.76.67:7667?ttl=0"; build="${BOTLAB_BUILD:-$here/build}"; slam_args=(); offset=0.2
+behind=0.1
 while [ $# -gt 0 ]; do
   case "$1" in
     --lcm-url) url="$2"; shift 2 ;;
@@ -25,7 +30,8 @@ while [ $# -gt 0 ]; do
     --mapping-only) slam_args+=(--mapping-only); shift ;;
     --map) slam_args+=(--localization-only "$2"); shift 2 ;;
     --pose-time-offset) offset="$2"; shift 2 ;;
-    -h|--help) sed -n 2,19p "$0"; exit 0 ;;
+    --behind-weight) behind="$2"; shift 2 ;;
+    -h|--help) sed -n 2,21p "$0"; exit 0 ;;
     *) echo "mbot_robot.sh: unknown argument $1" >&2; exit 2 ;;
   esac
 done
@@ -37,7 +43,7 @@ if [ -n "${LIDAR_DRIVER_CMD:-}" ]; then bash -c "$LIDAR_DRIVER_CMD" & pids+=($!)
   echo "mbot_robot.sh: no lidar driver (set LIDAR_DRIVER_CMD): this project ships none; LIDAR must come from elsewhere" >&2; fi
 if [ -n "${MBOT_DRIVER_CMD:-}" ]; then bash -c "$MBOT_DRIVER_CMD" & pids+=($!); else
   echo "mbot_robot.sh: no motor/odometry driver (set MBOT_DRIVER_CMD): this project ships none" >&2; fi
-"$build/src/slam/slam_main" --lcm-url "$url" "${slam_args[@]}" & pids+=($!)
+"$build/src/slam/slam_main" --lcm-url "$url" --behind-weight "$behind" "${slam_args[@]}" & pids+=($!)
 "$build/src/mbot/motion_controller" --lcm-url "$url" --pose-time-offset "$offset" & pids+=($!)
 echo "mbot_robot.sh: slam_main + motion_controller on $url; Ctrl-C to stop"
 wait

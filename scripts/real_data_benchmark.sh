@@ -89,22 +89,28 @@ if [[ -f "$MLOG" && -f "$MMAP" ]]; then
   # Default settings throughout: slam_main detects from the log that LIDAR's utime marks the END of each
   # revolution (--scan-start-offset auto) and spreads the beams over the period before it.
   "$SLAM" --localization-only "$MMAP" --log "$MLOG" --out "$WORK/mbot_loc" --no-progress
-  "$SLAM" --log "$MLOG" --out "$WORK/mbot_slam" --no-progress -q
+  # Full SLAM with the real-robot setting of scripts/mbot_robot.sh: --behind-weight 0.1 (this lidar reads long
+  # near walls; slam_main's symmetric default of 1 suits the simulator's exact lidar, rows below).
+  REAL=(--behind-weight 0.1)
+  "$SLAM" --log "$MLOG" --out "$WORK/mbot_slam" --no-progress -q "${REAL[@]}"
   "$EVAL" "$WORK/mbot_loc" --log "$MLOG" --truth-time-offset auto --truth-restamp --truth-follow-drift | grep '^#'
   row_a "localization on the course map (default seed; issue 4 target: mean <= 5 cm)" "$WORK/mbot_loc"
-  row_a "full SLAM from scratch (default seed; issue 5 target: RMSE <= 5 cm)" "$WORK/mbot_slam"
+  row_a "full SLAM from scratch, --behind-weight 0.1 (default seed; issue 5 target: RMSE <= 5 cm)" "$WORK/mbot_slam"
   # The baseline on the same run: the SLAM the robot itself ran when the log was recorded (its SLAM_POSE).
   mkdir -p "$WORK/mbot_recorded"
   "$L2T" "$MLOG" "$WORK/mbot_recorded/trajectory.tum" --channel SLAM_POSE
   row_a "the robot's own SLAM_POSE, recorded in the log (baseline)" "$WORK/mbot_recorded"
   seeds_a "localization, default" --localization-only "$MMAP"
   seeds_a "localization, scans as if stamped at the start" --localization-only "$MMAP" --scan-start-offset 0
-  seeds_a "full SLAM, default"
-  seeds_a "full SLAM, scans as if stamped at the start" --scan-start-offset 0
-  seeds_a "full SLAM, --refine" --refine
-  seeds_a "full SLAM, map after 10 cm / 0.1 rad of motion" --slam-map-min-trans 0.1 --slam-map-min-rot 0.1
-  seeds_a "full SLAM, sigma-hit 0.1, alphas x4" --sigma-hit 0.1 --alpha1 0.04 --alpha2 0.16 --alpha3 0.04 --alpha4 0.004
-  seeds_a "full SLAM, 1000 particles" --num-particles 1000
+  seeds_a "full SLAM, --behind-weight 0.1 (mbot_robot.sh)" "${REAL[@]}"
+  seeds_a "full SLAM, slam_main default (behind weight 1)"
+  seeds_a "full SLAM, --behind-weight 0.25" --behind-weight 0.25
+  seeds_a "full SLAM, --behind-weight 0 (before the fix)" --behind-weight 0
+  seeds_a "full SLAM, 0.1, scans as if stamped at the start" "${REAL[@]}" --scan-start-offset 0
+  seeds_a "full SLAM, 0.1, --refine" "${REAL[@]}" --refine
+  seeds_a "full SLAM, 0.1, map after 10 cm / 0.1 rad of motion" "${REAL[@]}" --slam-map-min-trans 0.1 --slam-map-min-rot 0.1
+  seeds_a "full SLAM, 0.1, 1000 particles" "${REAL[@]}" --num-particles 1000
+  seeds_a "full SLAM, 0.1, --loop-closure" "${REAL[@]}" --loop-closure
 else
   echo "== (a) skipped: no $MLOG"
 fi

@@ -17,11 +17,12 @@ DistanceField::DistanceField(const OccupancyGrid& grid, const DistanceFieldParam
     for (int x = 0; x < w; ++x) {
       const int8_t v = grid(x, y);
       const bool obstacle = v > p.occupied_threshold || (p.unknown_is_obstacle && v == 0);
-      row[x] = obstacle ? 0 : 1;
+      // inside: the obstacles measure to the nearest free cell (the free cells are the zeros).
+      row[x] = obstacle != p.inside ? 0 : 1;
       no_obstacles_ = no_obstacles_ && !obstacle;
     }
   }
-  dist_.assign(grid.num_cells(), max_distance_);
+  dist_.assign(grid.num_cells(), p.inside ? 0.0f : max_distance_);
   if (no_obstacles_) return;
   cv::Mat d;
   cv::distanceTransform(src, d, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);

@@ -1,7 +1,7 @@
 #pragma once
 // THE distance field: for every cell, the Euclidean distance in metres from its centre to the centre of
 // the nearest occupied cell (log-odds above a threshold), by an exact distance transform (OpenCV's
-// DIST_MASK_PRECISE). The likelihood-field sensor model (Probabilistic Robotics 6.4) and the planner's
+// DIST_MASK_PRECISE); with DistanceFieldParams::inside, inside the obstacles to the nearest free cell. The likelihood-field sensor model (Probabilistic Robotics 6.4) and the planner's
 // obstacle distance grid both read it. Compute it only when the map changes.
 #include <vector>
 
@@ -13,6 +13,10 @@ struct DistanceFieldParams {
   int occupied_threshold = 0;     // a cell is an obstacle when its log-odds is above this
   bool unknown_is_obstacle = false;
   float max_distance_m = 1e9f;    // distances are clamped to this (a sensor model needs only ~1 m)
+  // The inside half of a signed distance field: for every obstacle cell, the distance from its centre to
+  // the centre of the nearest NON-obstacle cell; 0 for the other cells (the likelihood-field sensor model
+  // scores beam end points behind a wall's surface by how deep they are).
+  bool inside = false;
 };
 
 class DistanceField {

@@ -17,6 +17,21 @@ TEST(DistanceField, SingleObstacleGivesEuclideanDistances) {
   EXPECT_NEAR(d(0, 0), 0.05 * std::hypot(4, 3), 1e-5);
 }
 
+TEST(DistanceField, InsideMeasuresFromObstaclesToTheNearestFreeCell) {
+  OccupancyGrid g(GridGeometry{0, 0, 0.05, 9, 7});
+  for (int y = 1; y <= 5; ++y)
+    for (int x = 1; x <= 7; ++x) g(x, y) = 100;  // a 7 x 5 block
+  DistanceFieldParams p;
+  p.inside = true;
+  const DistanceField d(g, p);
+  EXPECT_FLOAT_EQ(d(0, 0), 0.0f);  // free
+  EXPECT_NEAR(d(1, 3), 0.05, 1e-6);
+  EXPECT_NEAR(d(4, 3), 0.15, 1e-6);
+  EXPECT_NEAR(d(2, 2), 0.10, 1e-6);
+  p.max_distance_m = 0.1f;
+  EXPECT_NEAR(DistanceField(g, p)(4, 3), 0.1, 1e-6);  // clamped
+}
+
 TEST(DistanceField, MatchesBruteForceOnRandomGrids) {
   std::mt19937 rng(7);
   for (int trial = 0; trial < 5; ++trial) {

@@ -69,6 +69,7 @@ void MatchGrid::build(const OccupancyGrid& occ, const std::vector<double>& sums,
   const std::vector<float>& dist = df.values();
   like_.resize(dist.size());
   const float inv = 1.0f / (2.0f * params.sigma_m * params.sigma_m);
+  inv_two_sigma2_ = inv;
   for (std::size_t i = 0; i < dist.size(); ++i) like_[i] = std::exp(-dist[i] * dist[i] * inv);
 
   // Surfels: the mean of each obstacle cell's points; the normal from the points of its 3 x 3 cells.
@@ -163,6 +164,20 @@ const MatchGrid::Surfel* MatchGrid::nearest_surfel(double wx, double wy) const {
   return k < 0 ? nullptr : &surfels_[k];
 }
 
+float MatchGrid::likelihood(double wx, double wy) const {
+  const Surfel* sf = nearest_surfel(wx, wy);
+  if (sf == nullptr) return 0.0f;
+  const double ex = wx - sf->mx, ey = wy - sf->my;
+  double d2 = ex * ex + ey * ey;
+  if (sf->line) {
+    const double across = sf->nx * ex + sf->ny * ey;
+    const double along = std::max(0.0, std::fabs(sf->nx * ey - sf->ny * ex) - 0.5 * geo_.meters_per_cell);
+    d2 = across * across + along * along;
+  }
+  if (d2 > static_cast<double>(max_distance_) * max_distance_) return 0.0f;
+  return std::exp(-static_cast<float>(d2) * inv_two_sigma2_);
+}
+
 double ScanMatcher::prior_factor(const Pose2D& pose, const Pose2D& guess) const {
   double e = 0;
   if (params_.prior_sigma_xy_m > 0) {
@@ -179,12 +194,8 @@ double ScanMatcher::prior_factor(const Pose2D& pose, const Pose2D& guess) const 
 double ScanMatcher::score_at(const std::vector<Point2f>& points, const Pose2D& pose, const MatchGrid& grid) {
   if (points.empty() || grid.empty()) return 0.0;
   const double c = std::cos(pose.theta), s = std::sin(pose.theta);
-  const GridGeometry& g = grid.geometry();
   double sum = 0;
-  for (const auto& p : points) {
-    const CellIndex cell = g.world_to_cell(pose.x + c * p.x - s * p.y, pose.y + s * p.x + c * p.y);
-    sum += grid.likelihood_or_zero(cell.x, cell.y);
-  }
+  for (const auto& p : points) sum += grid.likelihood(pose.x + c * p.x - s * p.y, pose.y + s * p.x + c * p.y);
   return sum / points.size();
 }
 

@@ -56,6 +56,10 @@ class MatchGrid {
   // The surfel of the obstacle cell nearest to the cell containing a world point; nullptr outside the
   // grid or when no obstacle lies within max_distance.
   const Surfel* nearest_surfel(double wx, double wy) const;
+  // The likelihood exp(-d^2 / 2 sigma^2) of a world point, d its distance to the nearest surfel (to
+  // the surfel's line within half a cell of its mean, or to its mean; sub-cell, unlike the cells'
+  // likelihood_or_zero); 0 outside the grid or beyond max_distance.
+  float likelihood(double wx, double wy) const;
   float max_distance() const { return max_distance_; }
 
  private:
@@ -66,6 +70,7 @@ class MatchGrid {
   std::vector<Surfel> surfels_;
   std::vector<int> nearest_;  // per cell, the index in surfels_ of the nearest obstacle cell, -1 none
   float max_distance_ = 1.0f;
+  float inv_two_sigma2_ = 50.0f;
 };
 
 struct ScanMatchParams {
@@ -88,7 +93,7 @@ struct ScanMatchParams {
 
 struct ScanMatchResult {
   Pose2D pose;
-  double score = 0;         // mean likelihood of the points at `pose`, in [0, 1]
+  double score = 0;         // mean likelihood of the points at `pose` (MatchGrid::likelihood), in [0, 1]
   double search_score = 0;  // the same at the search's best candidate
   int points = 0;
 };

@@ -2,12 +2,18 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include "slam/distance_field.hpp"
 
 namespace botlab {
 
 SensorModel::SensorModel(const SensorModelParams& params) : params_(params) {
+  if (!(params_.behind_weight >= 0.0))
+    throw std::invalid_argument("sensor model: behind_weight must be >= 0 (got " +
+                                std::to_string(params_.behind_weight) + ")");
+  behind_weight_ = static_cast<float>(params_.behind_weight);
   far_log_p_ = static_cast<float>(log_p_at_distance(params_.max_distance_m));
   no_return_log_p_ = params_.z_max > 0.0 ? static_cast<float>(std::log(params_.z_max)) : 0.0f;
 }
@@ -60,15 +66,20 @@ void SensorModel::compute_window(const OccupancyGrid& map, int x0, int y0, int x
   dp.occupied_threshold = params_.occupied_threshold;
   dp.max_distance_m = static_cast<float>(params_.max_distance_m);
   const DistanceField field(sub, dp);
+  dp.inside = true;
+  const DistanceField inside(sub, dp);  // obstacle cells: to the nearest free centre
   const float inv_res = static_cast<float>(1.0 / g.meters_per_cell);
   const float offset = static_cast<float>(params_.surface_offset_cells);
   for (int y = y0; y < y1; ++y) {
     for (int x = x0; x < x1; ++x) {
       const std::size_t i = g.index(x, y);
       const uint8_t obstacle = is_obstacle(map.at_index(i)) ? 1 : 0;
-      // Distance to the nearest face: centre distance minus half a cell outside, -half a cell inside.
-      const float d = field(x - ox0, y - oy0) * inv_res;
-      table_[padded_index(x, y)] = obstacle ? -offset : (d >= far_cells_ ? far_cells_ : d - offset);
+      // Signed distance to the nearest surface, which lies `offset` cells out from the outermost obstacle
+      // centres: outside, the centre distance minus the offset; inside, minus (the centre distance to the
+      // nearest free cell less 1 - offset): -half a cell in a wall's outer cells at the default.
+      const float d = (obstacle ? inside : field)(x - ox0, y - oy0) * inv_res;
+      const float s = obstacle ? d - (1.0f - offset) : d - offset;
+      table_[padded_index(x, y)] = d >= far_cells_ ? (obstacle ? -far_cells_ : far_cells_) : (obstacle ? -s : s);
       num_obstacles_ += obstacle;
       num_obstacles_ -= obstacle_[i];
       obstacle_[i] = obstacle;

@@ -8,10 +8,19 @@
 // weights never underflow).
 //
 // Where the surface is: an occupied cell is a square, and a beam ends on its face, not at its centre.
-// The table holds, per cell, the distance from the cell centre to the nearest occupied cell's face
-// (distance field to the nearest occupied centre minus half a cell; -half a cell inside occupied
-// cells), so bilinear interpolation between centres gives 0 exactly on the faces; negative values
-// (inside obstacles) count as 0. Without this, the optimum of the field is biased by up to half a cell.
+// The table holds, per cell, the SIGNED distance from the cell centre to the nearest obstacle face:
+// outside, the distance field to the nearest occupied centre minus half a cell; inside an obstacle,
+// minus (the distance to the nearest free centre minus half a cell). Bilinear interpolation between
+// centres is then 0 exactly on the faces, and a beam is scored by |d|: an end point behind the
+// surface (inside the wall) is as wrong as one the same distance in front of it (behind_weight).
+// Without the faces the optimum of the field is biased by up to half a cell. Without the inside half (the old table: -half a
+// cell in every obstacle cell, negative distances scored as 0) the response was one-sided: every end
+// point anywhere inside a wall scored as a perfect hit, so the likelihood had a flat top as wide as the
+// mapped wall is thick, poses could slide toward walls at no cost, and full SLAM, which maps each scan
+// at its estimate, thickened the walls it slid into and widened the plateau further. Measured in the
+// maze (explore_bench, seed 1): the most likely pose, started at the truth on the map built from the
+// true poses, scattered 5.5 mrad / 0.57 cm (sd) one-sided, 2.2 mrad / 0.33 cm two-sided; full SLAM with
+// PERFECT odometry drifted 0.27 m (map correlation 0.53) one-sided, 0.02 m (0.991) two-sided.
 //
 // Speed: the distance field (slam/distance_field.hpp, exact Euclidean transform) is turned into a flat
 // table once per map change, so a beam costs one rigid transform, one bilinear lookup and one lookup
@@ -52,7 +61,17 @@ struct SensorModelParams {
   bool bilinear = true;
   // The distance field measures to obstacle cell CENTRES; distances are reduced by this many cells so
   // they measure to the cells' faces (0.5 = half a cell, the face of a square cell; 0 = centres).
+  // Inside obstacles the signed distance is measured to the same surface.
   double surface_offset_cells = 0.5;
+  // An end point behind the surface (inside an obstacle) scores as one in front of it at this many times
+  // its depth: 1 = the symmetric field, 0 = the old one-sided field (anywhere inside a wall is a perfect
+  // hit). 1 because any pull toward walls is compounded by full SLAM, which maps each scan at its
+  // estimate: maze full SLAM with perfect odometry (explore_bench, seed 1) ends with map correlation
+  // 0.991 / 0.677 / 0.626 / 0.530 at 1 / 0.25 / 0.1 / 0, max pose error 0.02 / 0.23 / 0.20 / 0.27 m.
+  // The real Mbot log (botlab_logs_test) wants the opposite: its lidar reads the near wall ~0.2 m long
+  // after a 1 m drive toward it (front range 1.46 -> 0.61 m, back range 1.68 -> 2.74 m), and full SLAM
+  // on it scores RMSE 9.8 / 4.9 / 4.35 / 4.4 cm at 1 / 0.25 / 0.1 / 0 (lag-followed truth).
+  double behind_weight = 1.0;
   // A map cell is an obstacle when its log-odds is above this (botlab: > 0).
   int occupied_threshold = 0;
 };
@@ -82,8 +101,8 @@ class SensorModel {
 
   // The per-beam model at a distance d (metres) from the nearest obstacle, log p.
   double log_p_at_distance(double d) const;
-  // At cell (x, y) of the map: the distance (cells) from its centre to the nearest obstacle face
-  // (negative inside obstacles), and log p of a beam ending at its centre.
+  // At cell (x, y) of the map: the signed distance (cells) from its centre to the nearest obstacle face
+  // (negative inside obstacles), and log p of a beam ending at its centre (by the absolute distance).
   float distance_cells_at(int x, int y) const { return table_[padded_index(x, y)]; }
   float table_at(int x, int y) const { return log_p_of_cells(table_[padded_index(x, y)]); }
   const SensorModelParams& params() const { return params_; }
@@ -97,16 +116,17 @@ class SensorModel {
   void compute_window(const OccupancyGrid& map, int x0, int y0, int x1, int y1);
   bool is_obstacle(int8_t v) const { return v > params_.occupied_threshold; }
   float log_p_of_cells(float d) const {
-    const float j = d > 0.0f ? d * kBinsPerCell + 0.5f : 0.0f;
+    const float j = (d >= 0.0f ? d : -behind_weight_ * d) * kBinsPerCell + 0.5f;  // behind a face, in front
     return j < static_cast<float>(max_bin_) ? log_p_by_bin_[static_cast<std::size_t>(j)] : far_log_p_;
   }
 
   static constexpr int kPad = 1;  // a border of "far" cells so bilinear lookups need one bounds test
   static constexpr float kBinsPerCell = 32.0f;  // resolution of log p by distance (1.6 mm at 5 cm)
   SensorModelParams params_;
+  float behind_weight_ = 1.0f;
   GridGeometry geometry_;
   int padded_width_ = 0, padded_height_ = 0;
-  std::vector<float> table_;             // distance to the nearest obstacle face per cell (cells), padded
+  std::vector<float> table_;             // signed distance to the nearest obstacle face per cell (cells), padded
   std::vector<float> log_p_by_bin_;      // log p at distance j / kBinsPerCell cells
   int max_bin_ = 0;                      // log_p_by_bin_.size() - 1: max_distance_m and beyond
   float far_cells_ = 0.0f;               // max_distance_m in cells

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <random>
+#include <stdexcept>
 
 #include "slam/mcl_test_world.hpp"
 #include "slam/sensor_model.hpp"
@@ -22,14 +23,94 @@ TEST(SensorModel, TableIsTheModelOverTheDistanceField) {
   SensorModel m;
   m.set_map(g);
   EXPECT_TRUE(m.map_has_obstacles());
-  // Distances to the obstacle's faces, in cells: -0.5 inside, centre distance - 0.5 outside.
+  // Signed distances to the obstacle's faces, in cells: centre distance - 0.5 outside, -0.5 inside (the
+  // centre of a one-cell obstacle is half a cell behind each of its faces).
   EXPECT_FLOAT_EQ(m.distance_cells_at(10, 10), -0.5f);
   EXPECT_FLOAT_EQ(m.distance_cells_at(11, 10), 0.5f);
   EXPECT_FLOAT_EQ(m.distance_cells_at(13, 14), 4.5f);
   EXPECT_FLOAT_EQ(m.distance_cells_at(0, 19), 10.0f);  // clamped at max_distance (0.5 m)
-  EXPECT_NEAR(m.table_at(10, 10), m.log_p_at_distance(0.0), 1e-5);
+  EXPECT_NEAR(m.table_at(10, 10), m.log_p_at_distance(0.025), 1e-3);
   EXPECT_NEAR(m.table_at(13, 14), m.log_p_at_distance(0.225), 1e-3);
   EXPECT_NEAR(m.table_at(0, 19), m.log_p_at_distance(1.0), 1e-5);
+  // Inside a thick obstacle: minus the distance to the nearest free cell's face.
+  for (int y = 2; y <= 8; ++y)
+    for (int x = 2; x <= 8; ++x) g(x, y) = 50;  // 7 x 7 cells
+  m.set_map(g);
+  EXPECT_FLOAT_EQ(m.distance_cells_at(2, 5), -0.5f);
+  EXPECT_FLOAT_EQ(m.distance_cells_at(3, 5), -1.5f);
+  EXPECT_FLOAT_EQ(m.distance_cells_at(5, 5), -3.5f);
+  EXPECT_NEAR(m.table_at(3, 5), m.log_p_at_distance(0.075), 1e-3);
+}
+
+// A beam that ends behind a wall's surface is as wrong as one that ends the same distance in front of it.
+// (A one-sided field, every end point inside a wall scoring as a hit, gave the likelihood a flat top as
+// wide as the wall: full SLAM slid into the walls and drifted 0.27 m in the maze with perfect odometry.)
+TEST(SensorModel, EndPointsBehindTheSurfaceScoreLikeThoseInFrontOfIt) {
+  OccupancyGrid g = OccupancyGrid::centered(4.0, 4.0, 0.05);
+  const GridGeometry& geo = g.geometry();
+  for (int y = 0; y < g.height(); ++y)
+    for (int x = 0; x < g.width(); ++x) g(x, y) = geo.cell_center_x(x) > 1.0 ? 100 : -100;  // wall face at x = 1
+  SensorModel m;
+  m.set_map(g);
+  LaserScan scan;  // one beam straight ahead, 1 m
+  scan.utime = 0;
+  scan.ranges = {1.0f};
+  scan.thetas = {0.0f};
+  scan.times = {0};
+  m.prepare_scan(scan, {}, {});
+  ASSERT_EQ(m.num_hit_beams(), 1);
+  const double on = m.log_likelihood({0.0, 0.1, 0.0});
+  for (double d : {0.01, 0.02, 0.04, 0.1}) {
+    const double in_front = m.log_likelihood({-d, 0.1, 0.0}), behind = m.log_likelihood({d, 0.1, 0.0});
+    EXPECT_LT(behind, on - 0.01) << d;
+    EXPECT_NEAR(behind, in_front, 0.02) << d;
+  }
+  // behind_weight 0: the one-sided field (inside a wall is a perfect hit), for lidars that read long.
+  SensorModelParams p;
+  p.behind_weight = 0.0;
+  SensorModel one_sided(p);
+  one_sided.set_map(g);
+  one_sided.prepare_scan(scan, {}, {});
+  EXPECT_NEAR(one_sided.log_likelihood({0.04, 0.1, 0.0}), one_sided.log_likelihood({0.0, 0.1, 0.0}), 1e-4);
+  p.behind_weight = -1.0;
+  EXPECT_THROW(SensorModel{p}, std::invalid_argument);
+}
+
+// With noisy ranges the likelihood maximum of a scan in a dead-end corridor is the true pose, not a pose
+// pulled toward the walls (a one-sided field put it 6 mm toward the end wall).
+TEST(SensorModel, TheLikelihoodMaximumInACorridorIsTheTruePose) {
+  // A corridor along x, 0.9 m wide between 0.15 m walls, closed 1.5 m ahead of the robot and 4 m behind it.
+  const std::vector<Box> boxes = {{-4.0, 0.45, 1.65, 0.6}, {-4.0, -0.6, 1.65, -0.45}, {1.5, -0.6, 1.65, 0.6},
+                                  {-4.15, -0.6, -4.0, 0.6}};
+  SensorModel m;
+  m.set_map(room_map(boxes));
+  std::mt19937 rng(11);
+  ScanSimParams sp;
+  sp.range_noise_m = 0.015;
+  const Pose2D truth{0.0, 0.02, 0.0};
+  const auto at = [&](double) { return truth; };
+  std::vector<LaserScan> scans;
+  for (int k = 0; k < 20; ++k) scans.push_back(simulate_scan(boxes, at, 0.0, sp, rng));
+  // The summed log-likelihood of all the scans along each axis through the truth (1 mm / 0.5 mrad steps).
+  const auto total = [&](const Pose2D& p) {
+    double sum = 0.0;
+    for (const LaserScan& s : scans) {
+      m.prepare_scan(s, p, p);
+      sum += m.log_likelihood(p);
+    }
+    return sum;
+  };
+  for (int axis = 0; axis < 3; ++axis) {
+    const double step = axis < 2 ? 0.001 : 0.0005;
+    double best = -1e300, best_off = 0.0;
+    for (int i = -40; i <= 40; ++i) {
+      Pose2D p = truth;
+      (axis == 0 ? p.x : axis == 1 ? p.y : p.theta) += i * step;
+      const double l = total(p);
+      if (l > best) best = l, best_off = i * step;
+    }
+    EXPECT_LE(std::fabs(best_off), axis < 2 ? 0.003 : 0.002) << "axis " << axis;
+  }
 }
 
 TEST(SensorModel, PrefersTheTruePoseOverShiftedAndRotatedOnes) {

@@ -113,6 +113,10 @@ int main(int argc, char** argv) {
       ->group(mcl);
   app.add_option("--sigma-hit", pf.sensor.sigma_hit_m, "sensor model: hit spread, metres")->capture_default_str()
       ->check(CLI::PositiveNumber)->group(mcl);
+  app.add_option("--behind-weight", pf.sensor.behind_weight,
+                 "sensor model: end points behind a wall's surface score as this many times their depth in front "
+                 "(1 symmetric; 0.1 for a lidar that reads long near walls, like the real Mbot log's)")
+      ->capture_default_str()->check(CLI::NonNegativeNumber)->group(mcl);
   app.add_option("--beam-stride", pf.sensor.beam_stride, "sensor model: score every n-th beam")
       ->capture_default_str()->check(CLI::PositiveNumber)->group(mcl);
   app.add_option("--likelihood-scale", pf.log_likelihood_scale, "temper the scan log-likelihood by this factor")
