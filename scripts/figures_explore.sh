@@ -71,7 +71,8 @@ for lw in "$here"/out/limits/*/; do
     echo
     echo "| odometry error scale | result | time (s) | coverage | correlation | (reachable) | max SLAM pose error (m) | final distance (m) | collisions |"
     echo "|---|---|---|---|---|---|---|---|---|"
-    for r in $(ls -d "$lw"k* | sort -t k -k2 -g); do
+    for k in $(for d in "$lw"k*; do b=$(basename "$d"); echo "${b#k}"; done | sort -g); do
+      r="$lw/k$k"
       python3 - "$r/result.json" <<'PY'
 import json, sys
 r = json.load(open(sys.argv[1]))

@@ -4,10 +4,10 @@
 # calibration, 1 = the defaults: wheel radii +-0.1 %, wheelbase +1 %) and a matching slip, runs explore_bench
 # and keeps its map and trajectories (out/limits/WORLD/kK); then draws out/figures/explore_limits_WORLD.png (maps with the SLAM trajectory
 # in blue, truth in red, one panel per k) and prints a table.
-#   scripts/limits_study.sh [--build DIR] [--world W] [--scales "0 0.5 1 2 4 8"] [--out DIR]
+#   scripts/limits_study.sh [--build DIR] [--world W] [--scales "0 1 4 8 16 32 64"] [--out DIR]
 set -eu
 here="$(cd "$(dirname "$0")/.." && pwd)"
-build="${BOTLAB_BUILD:-$here/build}"; world="$here/data/worlds/maze.world"; scales="0 0.5 1 2 4 8"
+build="${BOTLAB_BUILD:-$here/build}"; world="$here/data/worlds/maze.world"; scales="0 1 4 8 16 32 64"
 out=""
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -22,6 +22,7 @@ bench="$build/src/explore/explore_bench"
 [ -x "$bench" ] || { echo "limits_study.sh: $bench is not built" >&2; exit 2; }
 [ -n "$out" ] || { n=$(basename "$world"); out="$here/out/limits/${n%.*}"; }
 mkdir -p "$out" "$here/out/figures"
+rm -rf "$out"/k*  # runs of other scales from an earlier study would mix into the figure's table
 for k in $scales; do
   d="$out/k$k"
   # slip grows with the calibration error (0.004 at k = 1)

@@ -16,6 +16,16 @@ namespace fs = std::filesystem;
 
 namespace {
 std::string data(const std::string& name) { return std::string(BOTLAB_DATA_DIR) + "/" + name; }
+
+// slam_main's full-SLAM defaults at the tests' fixed seed.
+SlamParams full_slam_params(bool loop_closure) {
+  SlamParams p;
+  p.mode = SlamMode::kFullSlam;
+  p.pf.seed = 3;
+  p.pf.num_particles = 300;  // slam_main's full SLAM default
+  p.slam_loop_closure = loop_closure;
+  return p;
+}
 }  // namespace
 
 // Issue 5 targets: trajectory RMSE <= 5 cm, max <= 12 cm, final map correlation >= 0.85.
@@ -25,10 +35,7 @@ TEST(SlamFullOffline, ShippedLogsWithinTheTargets) {
     const std::string log = data(std::string(name) + ".log"), map = data(std::string(name) + ".map");
     if (!fs::exists(log) || !fs::exists(map)) continue;
     ++found;
-    SlamParams p;
-    p.mode = SlamMode::kFullSlam;
-    p.pf.seed = 3;
-    p.pf.num_particles = 300;  // slam_main's full SLAM default
+    const SlamParams p = full_slam_params(false);
     SlamRunOptions opt;
     opt.quiet = true;
     const std::string dir = ::testing::TempDir() + "/slam_full_" + name;
@@ -83,11 +90,7 @@ TEST(SlamFullOffline, LoopClosureKeepsTheShippedLogsWithinTheTargets) {
     const std::string log = data(std::string(name) + ".log"), map = data(std::string(name) + ".map");
     if (!fs::exists(log) || !fs::exists(map)) continue;
     ++found;
-    SlamParams p;
-    p.mode = SlamMode::kFullSlam;
-    p.pf.seed = 3;
-    p.pf.num_particles = 300;
-    p.slam_loop_closure = true;
+    const SlamParams p = full_slam_params(true);
     SlamRunOptions opt;
     opt.quiet = true;
     const std::string dir = ::testing::TempDir() + "/slam_full_loop_" + name;
