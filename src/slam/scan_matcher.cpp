@@ -79,6 +79,7 @@ void MatchGrid::build(const OccupancyGrid& occ, const std::vector<double>& sums,
   nearest_.assign(geo_.num_cells(), -1);
   for (int y = 0; y < h; ++y) {
     for (int x = 0; x < w; ++x) {
+      if (occ(x, y) <= 0) continue;
       const double* s = &sums[geo_.index(x, y) * 6];
       if (s[0] <= 0) continue;
       Surfel sf;
@@ -88,7 +89,7 @@ void MatchGrid::build(const OccupancyGrid& occ, const std::vector<double>& sums,
       double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0, syy = 0;
       for (int j = -1; j <= 1; ++j) {
         for (int i = -1; i <= 1; ++i) {
-          if (!geo_.contains(x + i, y + j)) continue;
+          if (!geo_.contains(x + i, y + j) || occ(x + i, y + j) <= 0) continue;
           const double* t = &sums[geo_.index(x + i, y + j) * 6];
           if (t[0] <= 0) continue;
           const double ox = i * res, oy = j * res;  // that cell's centre relative to this one's
@@ -105,6 +106,7 @@ void MatchGrid::build(const OccupancyGrid& occ, const std::vector<double>& sums,
         const double tr = cxx + cyy, det = cxx * cyy - cxy * cxy;
         const double disc = std::sqrt(std::max(0.0, 0.25 * tr * tr - det));
         const double lmax = 0.5 * tr + disc, lmin = 0.5 * tr - disc;
+        // 0.1: spread along at least ~3x the spread across (chosen, not tuned).
         if (lmax > 0 && lmin < 0.1 * lmax) {
           // Normal: the eigenvector of lmin, orthogonal to the principal direction.
           const double a = 0.5 * std::atan2(2 * cxy, cxx - cyy);  // principal axis angle

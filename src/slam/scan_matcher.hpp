@@ -13,8 +13,11 @@
 //     sum (n . (T p_i - m))^2 over points within refine_max_distance_m of their m (point to point where
 //     the points around m form no line). It used to minimise the bilinear distance field, which is 0 at
 //     obstacle cell centres: an interpolated unsigned distance has its minima at the samples, so every
-//     wall was pulled to its cells' centres (a cloud matched against its own grid came back 5-8 mm and
-//     0.5 mrad off).
+//     wall was pulled to its cells' centres (scan_matcher_test SelfMatchReturnsIdentity: a cloud matched
+//     against its own grid came back up to 13 mm and 0.43 mrad off; now < 0.06 mm, 0.003 mrad).
+// The score of a pose (ScanMatcher::score_at, ScanMatchResult::score) is the mean of
+// MatchGrid::likelihood, by the distance to the surfels (sub-cell); the search's candidates are scored
+// by the cells' likelihood (one lookup per point, quantised to the cells).
 // Plain library: values in, values out; scratch buffers are reused across calls.
 #include <vector>
 
@@ -38,9 +41,11 @@ struct MatchGridParams {
 class MatchGrid {
  public:
   MatchGrid() = default;
-  // A grid over the bounding box of `points` (+ margin) with each point's cell as an obstacle.
+  // A grid over the bounding box of `points` (+ margin) with each point's cell as an obstacle, its
+  // surfel from the points themselves.
   static MatchGrid from_points(const std::vector<Point2f>& points, const MatchGridParams& params = {});
-  // A grid over an occupancy grid's cells (log-odds > 0 are obstacles).
+  // A grid over an occupancy grid's cells (log-odds > 0 are obstacles), each obstacle cell one point at
+  // its centre (so a thick wall's surface sits half a cell inside its face, as in the distance field).
   static MatchGrid from_grid(const OccupancyGrid& grid, const MatchGridParams& params = {});
 
   const GridGeometry& geometry() const { return geo_; }

@@ -8,8 +8,8 @@
 namespace botlab {
 namespace {
 
-// Axis-aligned wall segments of a synthetic room (8 m x 6 m) with a box and a partition. Coordinates lie
-// on 5 cm cell centres so the rasterised map has no half-cell bias.
+// Axis-aligned wall segments of a synthetic room (8 m x 6 m) with a box and a partition, on 5 cm cell
+// centres (SelfMatchReturnsIdentity moves them off).
 struct Seg {
   double x0, y0, x1, y1;
 };
@@ -117,6 +117,28 @@ TEST(ScanMatcher, SelfMatchReturnsIdentity) {
       EXPECT_LT(std::fabs(r.pose.theta), 1e-4) << "cloud " << k << " guess " << guess.x << ": " << r.pose.theta;
     }
   }
+}
+
+// A straight wall off the cell centres: the surfels sit on it (not on their cells' centres), their
+// normals across it, and the likelihood is exp(-d^2 / 2 sigma^2) of the distance to the wall itself.
+TEST(MatchGrid, SurfelsAndLikelihoodFollowThePointsNotTheCells) {
+  std::vector<Point2f> wall;
+  for (int i = 0; i <= 200; ++i) wall.push_back({static_cast<float>(-1.0 + 0.01 * i), 0.013f});
+  const MatchGrid grid = MatchGrid::from_points(wall);  // 5 cm cells, sigma 0.1 m
+  for (const double x : {-0.51, 0.0, 0.237}) {
+    const MatchGrid::Surfel* sf = grid.nearest_surfel(x, 0.05);
+    ASSERT_NE(sf, nullptr);
+    EXPECT_NEAR(sf->my, 0.013, 1e-5);
+    EXPECT_TRUE(sf->line);
+    EXPECT_NEAR(std::fabs(sf->ny), 1.0, 1e-6);
+    EXPECT_NEAR(grid.likelihood(x, 0.013), 1.0, 1e-6);
+    EXPECT_NEAR(grid.likelihood(x, 0.113), std::exp(-0.5), 1e-4);
+    EXPECT_NEAR(grid.likelihood(x, -0.087), std::exp(-0.5), 1e-4);  // symmetric about the wall
+  }
+  EXPECT_EQ(grid.nearest_surfel(0.0, 1.5), nullptr);  // outside the grid
+  EXPECT_EQ(grid.likelihood(0.0, 1.5), 0.0f);
+  // Past the wall's end the distance is to the end, not to the wall's line.
+  EXPECT_LT(grid.likelihood(1.2, 0.013), std::exp(-0.5));
 }
 
 TEST(ScanMatcher, WrongMapScoresLow) {
