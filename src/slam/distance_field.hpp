@@ -1,7 +1,8 @@
 #pragma once
 // THE distance field: for every cell, the Euclidean distance in metres from its centre to the centre of
 // the nearest occupied cell (log-odds above a threshold), by an exact distance transform (OpenCV's
-// DIST_MASK_PRECISE); with DistanceFieldParams::inside, inside the obstacles to the nearest free cell. The likelihood-field sensor model (Probabilistic Robotics 6.4) and the planner's
+// DIST_MASK_PRECISE); with DistanceFieldParams::inside, inside the obstacles to the nearest free cell.
+// The likelihood-field sensor model (Probabilistic Robotics 6.4) and the planner's
 // obstacle distance grid both read it. Compute it only when the map changes.
 #include <vector>
 
