@@ -12,10 +12,10 @@ bash scripts/setup.sh
 bash scripts/build.sh build >/dev/null
 mkdir -p "$out"
 echo "== full SLAM on $log"
-build/src/slam/slam_main --log "$log" --out "$out" --no-progress
+build/bin/slam_main --log "$log" --out "$out" --no-progress
 echo "== evaluation against TRUE_POSE and $truth_map"
 eval_args=("$out" --log "$log")
 [ -f "$truth_map" ] && eval_args+=(--truth-map "$truth_map")
 build/bin/slam_eval "${eval_args[@]}"
-build/src/botgui/botgui --log "$log" --log "$out/slam.log" --png "$out/demo.png"
+build/bin/botgui --log "$log" --log "$out/slam.log" --png "$out/demo.png"
 echo "== outputs in $out (demo.png: map, SLAM trajectory in blue, ground truth in red)"

@@ -33,8 +33,8 @@ case "$port" in ''|*[!0-9]*) echo "explore.sh: --port must be a number" >&2; exi
 [ -n "$out" ] || out="$(mktemp -d /tmp/explore.XXXXXX)"
 mkdir -p "$out"
 url="udpm://239.255.76.67:${port}?ttl=0"
-sim="$build/src/sim/mbot_sim"; slam="$build/src/slam/slam_main"; planner="$build/src/planning/motion_planner"
-controller="$build/src/mbot/motion_controller"; score="$build/src/explore/explore_score"
+sim="$build/bin/mbot_sim"; slam="$build/bin/slam_main"; planner="$build/bin/motion_planner"
+controller="$build/bin/motion_controller"; score="$build/bin/explore_score"
 for b in "$sim" "$slam" "$planner" "$controller" "$score" /usr/bin/lcm-logger; do
   [ -x "$b" ] || { echo "explore.sh: $b is not built (scripts/build.sh, or --build DIR)" >&2; exit 2; }
 done

@@ -9,7 +9,7 @@ ROOT="$(cd "$(dirname "$0")/.." && pwd)"
 BUILD="$(cd "${1:-$ROOT/build}" && pwd)"
 SEEDS="${2:-1 2 3 4 5}"
 OUT="${3:-$ROOT/out/explore_seeds}"
-BENCH="$BUILD/src/explore/explore_bench"
+BENCH="$BUILD/bin/explore_bench"
 [[ -x "$BENCH" ]] || { echo "explore_seeds.sh: $BENCH is not built" >&2; exit 1; }
 mkdir -p "$OUT"
 read -r -a EXTRA <<< "${EXPLORE_FLAGS:-}"

@@ -13,11 +13,11 @@ BUILD="$(cd "${1:-$ROOT/build}" && pwd)"
 OUT="${2:-$ROOT/out/figures}"
 mkdir -p "$OUT/runs"
 OUT="$(cd "$OUT" && pwd)"
-SLAM="$BUILD/src/slam/slam_main"
+SLAM="$BUILD/bin/slam_main"
 EVAL="$BUILD/bin/slam_eval"
 for t in "$SLAM" "$EVAL"; do [[ -x "$t" ]] || { echo "figures.sh: $t is not built (scripts/build.sh)" >&2; exit 1; }; done
 BOTGUI=""
-for b in "$BUILD/bin/botgui" "$BUILD/src/botgui/botgui"; do [[ -x "$b" ]] && { BOTGUI="$b"; break; }; done
+[[ -x "$BUILD/bin/botgui" ]] && BOTGUI="$BUILD/bin/botgui"
 PLOT="python3 $ROOT/scripts/slam_plots.py"
 INDEX="$OUT/index.md"
 

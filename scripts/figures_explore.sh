@@ -17,7 +17,7 @@ while [ $# -gt 0 ]; do
     *) echo "figures_explore.sh: unknown argument $1" >&2; exit 2 ;;
   esac
 done
-bench="$build/src/explore/explore_bench"; botgui="$build/src/botgui/botgui"
+bench="$build/bin/explore_bench"; botgui="$build/bin/botgui"
 [ -x "$bench" ] || { echo "figures_explore.sh: $bench is not built" >&2; exit 2; }
 figs="$here/out/figures"; runs="$here/out/explore"
 mkdir -p "$figs" "$runs"

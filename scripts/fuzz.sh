@@ -27,7 +27,7 @@ cmake --build "$build" -j "$(nproc)" --target fuzz_all
 if [ $# -gt 0 ]; then
   targets=("$@")
 else
-  mapfile -t targets < <(cd "$build/test/fuzz" && find . -maxdepth 1 -type f -executable -name 'fuzz_*' |
+  mapfile -t targets < <(cd "$build/bin" && find . -maxdepth 1 -type f -executable -name 'fuzz_*' |
                          sed 's|^\./fuzz_||' | sort)
 fi
 
@@ -42,7 +42,7 @@ run_one() {
   local dict=() seeds=()
   [ -f "test/fuzz/$t.dict" ] && dict=(-dict="test/fuzz/$t.dict")
   [ -d "test/fuzz/corpus/$t" ] && seeds=("test/fuzz/corpus/$t")
-  if "$build/test/fuzz/fuzz_$t" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
+  if "$build/bin/fuzz_$t" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
        -artifact_prefix="$work/artifacts/" "${dict[@]}" "$work/corpus" "${seeds[@]}" >"$work/log" 2>&1; then
     echo ok >"$work/status"
   else
@@ -57,7 +57,7 @@ run_one() {
 
 running=0
 for t in "${targets[@]}"; do
-  [ -x "$build/test/fuzz/fuzz_$t" ] || { echo "fuzz.sh: no target fuzz_$t" >&2; exit 1; }
+  [ -x "$build/bin/fuzz_$t" ] || { echo "fuzz.sh: no target fuzz_$t" >&2; exit 1; }
   run_one "$t" &
   running=$((running + 1))
   if [ "$running" -ge "$jobs" ]; then

@@ -17,7 +17,7 @@ SHARED="${BOTLAB_SHARED_DIR:-$(dirname "$ROOT")/shared}"
 [[ -d "$SHARED" ]] || SHARED=/work/shared
 ILOG="$SHARED/datasets/intel-corrected.log.gz"
 [[ -f "$ILOG" ]] || { echo "intel_noise_benchmark: $ILOG not found" >&2; exit 1; }
-SLAM="$BUILD/src/slam/slam_main"
+SLAM="$BUILD/bin/slam_main"
 GS="$BUILD/bin/graph_slam"
 EVAL="$BUILD/bin/slam_eval"
 C2L="$BUILD/bin/carmen2lcm"

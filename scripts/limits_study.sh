@@ -18,7 +18,7 @@ while [ $# -gt 0 ]; do
     *) echo "limits_study.sh: unknown argument $1" >&2; exit 2 ;;
   esac
 done
-bench="$build/src/explore/explore_bench"
+bench="$build/bin/explore_bench"
 [ -x "$bench" ] || { echo "limits_study.sh: $bench is not built" >&2; exit 2; }
 [ -n "$out" ] || { n=$(basename "$world"); out="$here/out/limits/${n%.*}"; }
 mkdir -p "$out" "$here/out/figures"

@@ -17,7 +17,7 @@ if [ ! -f "$build/CMakeCache.txt" ]; then
   cmake -S . -B "$build" "${gen[@]}" -DCMAKE_BUILD_TYPE=Release >/dev/null
 fi
 cmake --build "$build" --target mbot_sim >/dev/null
-sim="$build/src/sim/mbot_sim"
+sim="$build/bin/mbot_sim"
 
 for w in data/worlds/*.world; do
   "$sim" --world "$w" --write-map "${w%.world}.map"

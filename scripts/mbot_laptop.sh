@@ -24,7 +24,7 @@ export LCM_DEFAULT_URL="$url"
 pids=()
 stop() { for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null; done; for p in "${pids[@]}"; do wait "$p" 2>/dev/null; done; }
 trap 'stop; exit 0' INT TERM
-"$build/src/planning/motion_planner" "${explore[@]}" --lcm-url "$url" & pids+=($!)
-if [ $gui = 1 ]; then "$build/src/botgui/botgui" --lcm-url "$url" & pids+=($!); fi
+"$build/bin/motion_planner" "${explore[@]}" --lcm-url "$url" & pids+=($!)
+if [ $gui = 1 ]; then "$build/bin/botgui" --lcm-url "$url" & pids+=($!); fi
 echo "mbot_laptop.sh: motion_planner ${explore[*]} $( [ $gui = 1 ] && echo '+ botgui') on $url; Ctrl-C to stop"
 wait

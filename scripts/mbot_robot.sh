@@ -43,7 +43,7 @@ if [ -n "${LIDAR_DRIVER_CMD:-}" ]; then bash -c "$LIDAR_DRIVER_CMD" & pids+=($!)
   echo "mbot_robot.sh: no lidar driver (set LIDAR_DRIVER_CMD): this project ships none; LIDAR must come from elsewhere" >&2; fi
 if [ -n "${MBOT_DRIVER_CMD:-}" ]; then bash -c "$MBOT_DRIVER_CMD" & pids+=($!); else
   echo "mbot_robot.sh: no motor/odometry driver (set MBOT_DRIVER_CMD): this project ships none" >&2; fi
-"$build/src/slam/slam_main" --lcm-url "$url" --behind-weight "$behind" "${slam_args[@]}" & pids+=($!)
-"$build/src/mbot/motion_controller" --lcm-url "$url" --pose-time-offset "$offset" & pids+=($!)
+"$build/bin/slam_main" --lcm-url "$url" --behind-weight "$behind" "${slam_args[@]}" & pids+=($!)
+"$build/bin/motion_controller" --lcm-url "$url" --pose-time-offset "$offset" & pids+=($!)
 echo "mbot_robot.sh: slam_main + motion_controller on $url; Ctrl-C to stop"
 wait

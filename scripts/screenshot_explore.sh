@@ -20,7 +20,7 @@ trap cleanup EXIT
 Xvfb ":$display" -screen 0 1280x1024x24 -nolisten tcp >/dev/null 2>&1 & pids+=($!)
 for _ in $(seq 50); do xdpyinfo -display ":$display" >/dev/null 2>&1 && break; sleep 0.1; done
 tmp=$(mktemp -d)
-DISPLAY=":$display" XDG_RUNTIME_DIR="$tmp" "$build/src/botgui/botgui" --lcm-url "$url" --width 1000 \
+DISPLAY=":$display" XDG_RUNTIME_DIR="$tmp" "$build/bin/botgui" --lcm-url "$url" --width 1000 \
   >"$tmp/botgui.txt" 2>&1 & pids+=($!)
 sleep 2
 bash "$here/scripts/explore.sh" "$world" --port "$port" --speed 1 --build "$build" --out "$tmp/run" \

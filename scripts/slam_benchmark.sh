@@ -10,7 +10,7 @@ ROOT="$(cd "$(dirname "$0")/.." && pwd)"
 BUILD="$(cd "${1:-$ROOT/build}" && pwd)"
 RUNS="${2:-3}"
 COUNTS="${3:-100 300 1000 3000}"
-SLAM="$BUILD/src/slam/slam_main"
+SLAM="$BUILD/bin/slam_main"
 EVAL="$BUILD/bin/slam_eval"
 TMP="$(mktemp -d)"
 trap 'rm -rf "$TMP"' EXIT

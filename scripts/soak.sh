@@ -16,8 +16,8 @@ if [ ! -f "$dir/CMakeCache.txt" ]; then
 else
   cmake --build "$dir" --target soak
 fi
-exe=$(find "$dir" -name soak -type f -perm -u+x | head -n 1)
-[ -n "$exe" ] || { echo "soak.sh: no soak executable under $dir" >&2; exit 1; }
+exe="$dir/bin/soak"
+[ -x "$exe" ] || { echo "soak.sh: no soak executable at $exe" >&2; exit 1; }
 status=0
 for mode in $modes; do
   "$exe" --mode "$mode" --minutes "$minutes" --memory-at 5 --memory-at "$minutes" --json "$dir/soak_$mode.json" ||

@@ -23,7 +23,7 @@ using namespace botlab::gui;
 
 namespace {
 
-const std::string kBotgui = std::string(BOTLAB_BINARY_DIR) + "/src/botgui/botgui";
+const std::string kBotgui = std::string(BOTLAB_BINARY_DIR) + "/bin/botgui";
 const std::string kRealLog = std::string(BOTLAB_SHARED_DIR) + "/botlab/logs/sweep_drive_square_10mx10m_5cm.log";
 
 std::string temp(const std::string& name) { return ::testing::TempDir() + "/botgui_render_" + name; }
@@ -210,7 +210,7 @@ TEST(BotguiRender, RealDriveSquareLog) {
 
 // A shipped log rendered with the slam.log that slam_main wrote from it (skipped until both exist).
 TEST(BotguiRender, ShippedLogWithItsSlamRun) {
-  const std::string slam_main = std::string(BOTLAB_BINARY_DIR) + "/src/slam/slam_main";
+  const std::string slam_main = std::string(BOTLAB_BINARY_DIR) + "/bin/slam_main";
   const std::string log = std::string(BOTLAB_DATA_DIR) + "/drive_square_10mx10m_5cm.log";
   if (!exists(slam_main) || !exists(log)) GTEST_SKIP() << "needs slam_main and " << log;
   const std::string out = temp("slam_run");

@@ -28,7 +28,7 @@ using namespace std::chrono_literals;
 
 namespace {
 
-const std::string kBotgui = std::string(BOTLAB_BINARY_DIR) + "/src/botgui/botgui";
+const std::string kBotgui = std::string(BOTLAB_BINARY_DIR) + "/bin/botgui";
 const std::string kUrl = "udpm://239.255.76.67:7741?ttl=0";  // this test's own port
 constexpr int kWidth = 800;
 

@@ -210,7 +210,7 @@ void stop_slam_main_with(int sig, const std::string& port) {
   const std::string url = "udpm://239.255.76.67:" + port + "?ttl=0";
   const std::string dir = ::testing::TempDir() + "/slam_signal_" + std::to_string(sig);
   fs::remove_all(dir);
-  ChildProcess slam({SLAM_MAIN_PATH, "--mapping-only", "--pose-channel", "TRUE_POSE", "--lcm-url", url, "--out", dir,
+  ChildProcess slam({botlab_test::bin_path("slam_main"), "--mapping-only", "--pose-channel", "TRUE_POSE", "--lcm-url", url, "--out", dir,
                      "--quiet"},
                     {});
   ASSERT_TRUE(slam.started());

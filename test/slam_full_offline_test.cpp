@@ -69,7 +69,7 @@ TEST(SlamFullOffline, ShippedLogsWithinTheTargets) {
     EXPECT_TRUE(fs::exists(dir + "/truth.tum"));
     // slam_eval on the directory: the same ATE as summary.json, odometry much worse, the map measures.
     const botlab_test::CommandResult ev = botlab_test::run_command(
-        std::string(SLAM_EVAL_PATH) + " " + dir + " --log " + log + " --truth-map " + map + " --json", false);
+        botlab_test::bin_path("slam_eval") + " " + dir + " --log " + log + " --truth-map " + map + " --json", false);
     ASSERT_EQ(ev.status, 0) << ev.output;
     const nlohmann::json j = nlohmann::json::parse(ev.output);
     EXPECT_NEAR(j["trajectory"]["rmse_m"].get<double>(), e["rmse_m"].get<double>(), 1e-5);

@@ -46,7 +46,7 @@ void run_live(const std::vector<std::string>& mode_args, const std::string& name
   });
   const std::string dir = ::testing::TempDir() + "/slam_live_" + name;
   fs::remove_all(dir);
-  std::vector<std::string> args = {SLAM_MAIN_PATH, "--lcm-url", kUrl, "--out", dir, "--quiet"};
+  std::vector<std::string> args = {botlab_test::bin_path("slam_main"), "--lcm-url", kUrl, "--out", dir, "--quiet"};
   args.insert(args.end(), mode_args.begin(), mode_args.end());
   botlab_test::ChildProcess slam(args, {});
   ASSERT_TRUE(slam.started());

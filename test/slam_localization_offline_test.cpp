@@ -123,7 +123,7 @@ TEST(SlamLocalizationOffline, LogWithoutOdometryIsAClearError) {
   EXPECT_THROW(run(stripped, "", slam), std::runtime_error);
 
   for (const std::string& mode : {"--localization-only " + map, std::string()}) {
-    const botlab_test::CommandResult c = botlab_test::run_command(std::string(SLAM_MAIN_PATH) + " " + mode + " --log " + stripped +
+    const botlab_test::CommandResult c = botlab_test::run_command(botlab_test::bin_path("slam_main") + " " + mode + " --log " + stripped +
                                         " --out " + ::testing::TempDir() + "/slam_no_odometry_out --no-progress");
     EXPECT_NE(c.status, 0) << c.output;
     EXPECT_NE(c.status, -1) << c.output;  // exited, not killed by a signal

@@ -59,7 +59,7 @@ TEST(SlamMappingLive, LogplayerDrivesSlamMainAndTheMapMatchesOffline) {
 
   const std::string dir = ::testing::TempDir() + "/slam_live";
   fs::remove_all(dir);
-  botlab_test::ChildProcess slam({SLAM_MAIN_PATH, "--mapping-only", "--pose-channel", "TRUE_POSE", "--lcm-url", kUrl,
+  botlab_test::ChildProcess slam({botlab_test::bin_path("slam_main"), "--mapping-only", "--pose-channel", "TRUE_POSE", "--lcm-url", kUrl,
                             "--out", dir, "--quiet"}, {});
   ASSERT_TRUE(slam.started());
   std::this_thread::sleep_for(std::chrono::milliseconds(700));  // let it subscribe

@@ -52,7 +52,7 @@ void pump(lcm::LCM& lcm, double seconds, F&& each) {
 }
 
 TEST(MotionControllerLive, DrivesOnAPathStopsOnStalePosesAndOnSigterm) {
-  const std::string exe = std::string(BOTLAB_BINARY_DIR) + "/src/mbot/motion_controller";
+  const std::string exe = std::string(BOTLAB_BINARY_DIR) + "/bin/motion_controller";
   lcm::LCM lcm(kUrl);
   ASSERT_TRUE(lcm.good());
   Sink sink;

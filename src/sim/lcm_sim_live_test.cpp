@@ -35,7 +35,7 @@ struct Recorder {
 }  // namespace
 
 TEST(LiveMode, PublishesSensorsAndFollowsCommands) {
-  const std::string exe = std::string(BOTLAB_BINARY_DIR) + "/src/sim/mbot_sim";
+  const std::string exe = std::string(BOTLAB_BINARY_DIR) + "/bin/mbot_sim";
   const std::string world = std::string(BOTLAB_BINARY_DIR) + "/sim_live_test.world";
   if (!std::ifstream(exe)) GTEST_SKIP() << "mbot_sim not built";
   std::ofstream(world) << "loop -2 -2 2 -2 2 2 -2 2\n";

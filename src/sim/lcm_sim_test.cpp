@@ -101,7 +101,7 @@ TEST(ScriptedMode, RouteIntoAWallFailsNamingTheLine) {
 }
 
 TEST(ScriptedMode, ExecutableReportsBadInputs) {
-  const std::string exe = std::string(BOTLAB_BINARY_DIR) + "/src/sim/mbot_sim";
+  const std::string exe = std::string(BOTLAB_BINARY_DIR) + "/bin/mbot_sim";
   if (!std::ifstream(exe)) GTEST_SKIP() << "mbot_sim not built";
   const std::string world = tmp("bad.world"), route = tmp("bad.route"), good_world = tmp("good.world");
   std::ofstream(world) << "wall 0 0 1 1\nbox 1 2\n";

@@ -1,7 +1,7 @@
 // Time per scan of Monte Carlo localization (predict + weight + resample) against the particle count,
 // on a 10 m x 10 m map at 5 cm with a 300-beam scan of a moving robot (the test room of
 // mcl_test_world.hpp). A 10 Hz lidar leaves 100 ms per scan on one core.
-//   build-*/src/slam/localization_benchmark --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+//   build/bin/localization_benchmark --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
 #include <random>

@@ -1,6 +1,6 @@
 // Mapping speed: time per 300-beam scan (target <= 0.5 ms median on one core), and the offline
 // real-time factor of slam_main --mapping-only on a shipped log.
-//   build/src/slam/mapping_benchmark --benchmark_repetitions=10 --benchmark_report_aggregates_only=true
+//   build/bin/mapping_benchmark --benchmark_repetitions=10 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
 #include <cmath>
