@@ -1,4 +1,5 @@
 # botlab_add_test(NAME SOURCES a.cpp b.cpp LIBS lib1 lib2 [LABELS l] [TIMEOUT s])
+include(GoogleTest)
 # A GoogleTest executable registered with CTest. Tests find data through BOTLAB_DATA_DIR and the
 # optional real data through BOTLAB_SHARED_DIR (skip with GTEST_SKIP when it is missing).
 function(botlab_add_test NAME)
@@ -10,14 +11,22 @@ function(botlab_add_test NAME)
     BOTLAB_SHARED_DIR="${BOTLAB_SHARED_DIR}"
     BOTLAB_BINARY_DIR="${CMAKE_BINARY_DIR}"
     BOTLAB_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-  add_test(NAME ${NAME} COMMAND ${NAME})
   if(NOT T_TIMEOUT)
     set(T_TIMEOUT 300)
   endif()
-  set_tests_properties(${NAME} PROPERTIES TIMEOUT ${T_TIMEOUT})
+  # One ctest entry per test case, so a case that skips (GTEST_SKIP, e.g. without ../shared) is reported
+  # as skipped (gtest_discover_tests matches GoogleTest's SKIPPED line) instead of hiding inside a passing
+  # binary. The cases of one binary run one at a time (they may share a temporary directory or an LCM port);
+  # different binaries run in parallel.
+  set(props TIMEOUT ${T_TIMEOUT} RESOURCE_LOCK ${NAME})
   if(T_LABELS)
-    set_tests_properties(${NAME} PROPERTIES LABELS "${T_LABELS}")
+    list(APPEND props LABELS "${T_LABELS}")
   endif()
+  gtest_discover_tests(${NAME}
+    TEST_PREFIX "${NAME}."
+    DISCOVERY_MODE PRE_TEST
+    DISCOVERY_TIMEOUT 60
+    PROPERTIES ${props})
 endfunction()
 
 # botlab_add_benchmark(NAME SOURCES ... LIBS ...): a Google Benchmark executable (not a test).

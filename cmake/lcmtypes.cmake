@@ -24,4 +24,6 @@ add_custom_target(lcmtypes_gen DEPENDS ${_lcm_headers})
 add_library(lcmtypes INTERFACE)
 add_dependencies(lcmtypes lcmtypes_gen)
 target_include_directories(lcmtypes INTERFACE "${LCMTYPES_GEN_DIR}")
-target_link_libraries(lcmtypes INTERFACE PkgConfig::LCM)
+# The generated message structs are header-only (lcm_coretypes.h): they need LCM's headers, not its library.
+# Only the adapters that talk to a bus or a log link PkgConfig::LCM (botlab_lcm in src/common).
+target_include_directories(lcmtypes INTERFACE ${LCM_INCLUDE_DIRS})

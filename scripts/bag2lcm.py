@@ -3,7 +3,7 @@
 into an LCM log (LIDAR as lidar_t, botlab convention; ODOMETRY as odometry_t), keeping the original
 header stamps as each message's utime and as the log's event timestamps.
 
-Conventions (../shared/DESIGN.md section 3):
+Conventions (docs/design.md section 3):
   - LaserScan angles are counter-clockwise; botlab's thetas are clockwise:
     theta_i = -(angle_min + i * angle_increment).
   - Ranges outside [range_min, range_max], NaN or inf become 0 (no return).
@@ -44,6 +44,73 @@ def parse_args(argv):
 def fail(msg):
     sys.stderr.write("bag2lcm: %s\n" % msg)
     sys.exit(1)
+
+
+ROSBAG1_MAGIC = b"#ROSBAG V2.0\n"
+# What a file that is not a ROS 1 bag may be, by its first bytes (to name the mistake).
+KNOWN_MAGICS = [
+    (b"\x89PNG\r\n\x1a\n", "a PNG image"),
+    (b"\xff\xd8\xff", "a JPEG image"),
+    (b"\x1f\x8b", "a gzip file"),
+    (b"\xed\xa1\xda\x01", "an LCM log"),
+    (b"SQLite format 3\x00", "an SQLite database (a ROS 2 bag's .db3?)"),
+    (b"\x89MCAP", "an MCAP file (a ROS 2 bag?)"),
+    (b"#ROSBAG V1.2", "a ROS bag of format 1.2 (only 2.0 is read)"),
+]
+
+
+def bag_problem(path):
+    """Why `path` cannot be read as a ROS 1 bag, or None. Reads at most a few bytes (never a device's
+    endless stream)."""
+    if os.path.isdir(path):
+        if os.path.exists(os.path.join(path, "metadata.yaml")):
+            return "is a directory (a ROS 2 bag?), not a ROS 1 bag file (.bag)"
+        return "is a directory, not a ROS 1 bag file (.bag)"
+    if not os.path.exists(path):
+        return "no such file"
+    if not os.path.isfile(path):
+        return "not a regular file (a ROS 1 bag is read from a file, not a device or pipe)"
+    try:
+        with open(path, "rb") as f:
+            head = f.read(len(ROSBAG1_MAGIC))
+    except OSError as e:
+        return "cannot read: %s" % e.strerror
+    if head == ROSBAG1_MAGIC:
+        return None
+    if not head:
+        return "empty file, not a ROS 1 bag"
+    for magic, what in KNOWN_MAGICS:
+        if head[:len(magic)] == magic[:len(head)]:
+            return "not a ROS 1 bag: it is %s" % what
+    return "not a ROS 1 bag (it does not start with %r)" % ROSBAG1_MAGIC.decode().strip()
+
+
+class AtomicOutput:
+    """The LCM log is written to a temporary beside the output and renamed when complete, so a failed
+    or killed import leaves nothing under the output's name (as the C++ tools do, common/atomic_file.hpp)."""
+
+    def __init__(self, path):
+        self.path = path
+        self.temp = "%s.partial-%d-0" % (path, os.getpid())
+
+    def commit(self):
+        with open(self.temp, "rb+") as f:
+            os.fsync(f.fileno())
+        os.replace(self.temp, self.path)
+
+    def discard(self):
+        try:
+            os.remove(self.temp)
+        except OSError:
+            pass
+
+
+def write_event(log, target, utime, channel, data):
+    try:
+        log.write_event(utime, channel, data)
+    except (IOError, OSError) as e:  # a full disk
+        target.discard()
+        fail("%s: cannot write: %s" % (target.path, e))
 
 
 def stamp_utime(stamp):
@@ -98,8 +165,9 @@ def main(argv):
         from rosbags.typesys import Stores, get_typestore
     except ImportError as e:
         fail("missing Python package (%s): run scripts/setup.sh (PyPI rosbags and lcm)" % e)
-    if not os.path.isfile(args.bag):
-        fail("%s: no such file" % args.bag)
+    problem = bag_problem(args.bag)
+    if problem:
+        fail("%s: %s" % (args.bag, problem))
 
     typestore = get_typestore(Stores.ROS1_NOETIC)
     t0 = time.monotonic()
@@ -128,19 +196,28 @@ def main(argv):
             fail("nothing to import")
         conns = [c for c in reader.connections if c.topic in wanted]
         total = sum(c.msgcount for c in conns)
-        out = lcm.EventLog(args.output, "w", overwrite=True)
+        target = AtomicOutput(args.output)
+        try:
+            out = lcm.EventLog(target.temp, "w", overwrite=True)
+        except (IOError, OSError) as e:
+            fail("%s: cannot write: %s" % (args.output, e))
         done = 0
         for conn, bag_time, raw in reader.messages(connections=conns):
-            msg = typestore.deserialize_ros1(raw, conn.msgtype)
+            try:
+                msg = typestore.deserialize_ros1(raw, conn.msgtype)
+            except Exception as e:  # a corrupt message: rosbags raises struct, Unicode or its own errors
+                target.discard()
+                fail("%s: message %d on %s does not decode as %s (%s: %s): a corrupt bag?"
+                     % (args.bag, done + 1, conn.topic, conn.msgtype, type(e).__name__, e))
             utime = int(bag_time // 1000) if args.bag_time else stamp_utime(msg.header.stamp)
             if wanted[conn.topic] == "scan":
                 m = scan_to_lidar(msg, utime, args.sweep_time, lidar_t)
-                out.write_event(utime, args.lidar_channel, m.encode())
+                write_event(out, target, utime, args.lidar_channel, m.encode())
                 counts["scans"] += 1
                 beams.add(m.num_ranges)
             else:
                 m = odom_to_msg(msg, utime, odometry_t)
-                out.write_event(utime, args.odometry_channel, m.encode())
+                write_event(out, target, utime, args.odometry_channel, m.encode())
                 counts["odometry"] += 1
             first = utime if first is None else min(first, utime)
             last = utime if last is None else max(last, utime)
@@ -150,6 +227,15 @@ def main(argv):
             if args.max_messages and done >= args.max_messages:
                 break
         out.close()
+        try:
+            target.commit()
+        except OSError as e:
+            target.discard()
+            fail("%s: cannot write: %s" % (args.output, e.strerror or e))
+    except Exception as e:  # anything rosbags raises while reading: name the file, no traceback
+        if "target" in locals():
+            target.discard()
+        fail("%s: cannot read the bag: %s: %s" % (args.bag, type(e).__name__, e))
     finally:
         reader.close()
     elapsed = time.monotonic() - t0

@@ -9,7 +9,17 @@ log=${1:-data/obstacle_10mx10m_5cm.log}
 out=${2:-out/demo}
 truth_map="${log%.log}.map"
 bash scripts/setup.sh
-bash scripts/build.sh build >/dev/null
+# Only what the demo runs (the tests are scripts/test.sh's job); ninja's [done/total] counter shows progress,
+# the whole build output goes to build/demo-build.log.
+start=$SECONDS
+mkdir -p build
+set +o pipefail
+bash scripts/build.sh build slam_main slam_eval botgui 2>&1 | tee build/demo-build.log |
+  { grep --line-buffered -oE '^\[[0-9]+/[0-9]+\]' | awk '{ printf "\rbuild %s", $1; fflush() } END { print "" }'; }
+rc=${PIPESTATUS[0]}
+set -o pipefail
+if [ "$rc" -ne 0 ]; then tail -n 40 build/demo-build.log >&2; echo "demo: the build failed (build/demo-build.log)" >&2; exit 1; fi
+echo "== built in $((SECONDS - start)) s"
 mkdir -p "$out"
 echo "== full SLAM on $log"
 build/bin/slam_main --log "$log" --out "$out" --no-progress

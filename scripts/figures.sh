@@ -18,7 +18,7 @@ EVAL="$BUILD/bin/slam_eval"
 for t in "$SLAM" "$EVAL"; do [[ -x "$t" ]] || { echo "figures.sh: $t is not built (scripts/build.sh)" >&2; exit 1; }; done
 BOTGUI=""
 [[ -x "$BUILD/bin/botgui" ]] && BOTGUI="$BUILD/bin/botgui"
-PLOT="python3 $ROOT/scripts/slam_plots.py"
+PLOT="$ROOT/scripts/python.sh $ROOT/scripts/slam_plots.py"
 INDEX="$OUT/index.md"
 
 {
@@ -96,7 +96,7 @@ if [[ -n "$BOTGUI" && -f "$OBST" ]]; then
 fi
 
 # The mapping figures (issue 3) in the same folder and index.
-if python3 "$ROOT/scripts/figures_mapping.py" --build "$BUILD" --out "$OUT" > "$OUT/mapping.txt" 2>&1; then
+if "$ROOT/scripts/python.sh" "$ROOT/scripts/figures_mapping.py" --build "$BUILD" --out "$OUT" > "$OUT/mapping.txt" 2>&1; then
   {
     echo "## Mapping with known poses (scripts/figures_mapping.py)"
     echo

@@ -32,7 +32,7 @@ for wf in "$here"/data/worlds/*.world; do
   w=$(basename "$wf" .world)
   d="$runs/$w"
   "$bench" "$wf" --slam "$slam" --out "$d" --json "$d/result.json" -q || true
-  python3 "$here/scripts/plot_explore.py" map "$d" --out "$figs/explore_$w.png" >/dev/null
+  "$here/scripts/python.sh" "$here/scripts/plot_explore.py" map "$d" --out "$figs/explore_$w.png" >/dev/null
   if [ -x "$botgui" ]; then "$botgui" --log "$d/run.log" --png "$figs/explore_${w}_botgui.png" >/dev/null 2>&1 || true; fi
   python3 - "$d/result.json" "$w" >> "$md" <<'PY'
 import json, sys
@@ -45,7 +45,7 @@ done
 {
   echo
   echo "Exploration time: simulated seconds from the first EXPLORATION_STATUS to STATUS_COMPLETE. Coverage: share"
-  echo "of the ground truth's reachable free cells the map knows as free. Map correlation: DESIGN.md section 6 over"
+  echo "of the ground truth's reachable free cells the map knows as free. Map correlation: docs/design.md section 7 over"
   echo "all cells known in both maps; in parentheses against the truth with its unreachable free cells (outside"
   echo "the arena) unknown. The worlds' walls are 15 cm thick, so the two agree to within a few thousandths."
   echo

@@ -30,5 +30,5 @@ for k in $scales; do
   "$bench" "$world" --odometry-error-scale "$k" --slip-sigma "$slip" --out "$d" --json "$d/result.json" -q || true
 done
 name=$(basename "$world"); name=${name%.*}
-python3 "$here/scripts/plot_explore.py" limits --out "$here/out/figures/explore_limits_$name.png" --truth-world "$world" \
+"$here/scripts/python.sh" "$here/scripts/plot_explore.py" limits --out "$here/out/figures/explore_limits_$name.png" --truth-world "$world" \
   $(for k in $scales; do echo "$out/k$k"; done)

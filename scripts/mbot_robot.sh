@@ -3,7 +3,7 @@
 # the robot; the laptop runs scripts/mbot_laptop.sh (motion_planner, botgui).
 #
 #   scripts/mbot_robot.sh [--lcm-url URL] [--build DIR] [--mapping-only] [--map FILE.map] [--pose-time-offset S]
-#                         [--behind-weight W]
+#                         [--behind-weight W] [--lidar-port DEV] [--lidar-mode scan|express|auto]
 #
 # --lcm-url: default udpm://239.255.76.67:7667?ttl=0 (this host only). Robot and laptop on ONE network:
 #   pass a URL whose ttl is 1 yourself (on both sides; see the README). Across networks
@@ -15,14 +15,18 @@
 #   1 in slam_main). The real Mbot's lidar reads long near walls: on the real log full SLAM scores 6.4-6.6 cm
 #   RMSE at 0.1 and 9.5-10.7 cm at 1 (scripts/real_data_benchmark.sh); the simulator's exact lidar wants 1.
 #
-# Sensors and motors: this project has NO Mbot drivers (no RPLidar driver, no firmware serial bridge). Start
-# your own: they must publish LIDAR (lidar_t), ODOMETRY (odometry_t), MBOT_ENCODERS, MBOT_TIMESYNC and obey
-# MBOT_MOTOR_COMMAND. Give their command lines in LIDAR_DRIVER_CMD and MBOT_DRIVER_CMD (the botlab ones were
-# rplidar_driver and the mbot firmware's LCM serial bridge); this script starts them first when set.
+# Lidar: this script starts build/bin/rplidar_driver on --lidar-port (default /dev/ttyUSB0, the RPLIDAR A1's
+#   USB adapter; --lidar-mode scan|express|auto, default auto) unless LIDAR_DRIVER_CMD gives another command line.
+#   rplidar_driver stamps each scan's utime at the revolution's START (per-beam times as the bytes arrived), which
+#   is what slam_main assumes by default and what the controller's --pose-time-offset 0.2 expects.
+# Motors and odometry: this project has no firmware bridge. Give its command line in MBOT_DRIVER_CMD (botlab's was
+#   the mbot firmware's LCM serial bridge): it must publish ODOMETRY (odometry_t), MBOT_ENCODERS, MBOT_TIMESYNC and
+#   obey MBOT_MOTOR_COMMAND. Both drivers start first.
 set -u
 here="$(cd "$(dirname "$0")/.." && pwd)"
 url="udpm://239.255.76.67:7667?ttl=0"; build="${BOTLAB_BUILD:-$here/build}"; slam_args=(); offset=0.2
 behind=0.1
+lidar_port=/dev/ttyUSB0; lidar_mode=auto
 while [ $# -gt 0 ]; do
   case "$1" in
     --lcm-url) url="$2"; shift 2 ;;
@@ -31,7 +35,9 @@ while [ $# -gt 0 ]; do
     --map) slam_args+=(--localization-only "$2"); shift 2 ;;
     --pose-time-offset) offset="$2"; shift 2 ;;
     --behind-weight) behind="$2"; shift 2 ;;
-    -h|--help) sed -n 2,21p "$0"; exit 0 ;;
+    --lidar-port) lidar_port="$2"; shift 2 ;;
+    --lidar-mode) lidar_mode="$2"; shift 2 ;;
+    -h|--help) sed -n 2,24p "$0"; exit 0 ;;
     *) echo "mbot_robot.sh: unknown argument $1" >&2; exit 2 ;;
   esac
 done
@@ -40,7 +46,7 @@ pids=()
 stop() { for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null; done; for p in "${pids[@]}"; do wait "$p" 2>/dev/null; done; }
 trap 'stop; exit 0' INT TERM
 if [ -n "${LIDAR_DRIVER_CMD:-}" ]; then bash -c "$LIDAR_DRIVER_CMD" & pids+=($!); else
-  echo "mbot_robot.sh: no lidar driver (set LIDAR_DRIVER_CMD): this project ships none; LIDAR must come from elsewhere" >&2; fi
+  "$build/bin/rplidar_driver" --port "$lidar_port" --mode "$lidar_mode" --lcm-url "$url" & pids+=($!); fi
 if [ -n "${MBOT_DRIVER_CMD:-}" ]; then bash -c "$MBOT_DRIVER_CMD" & pids+=($!); else
   echo "mbot_robot.sh: no motor/odometry driver (set MBOT_DRIVER_CMD): this project ships none" >&2; fi
 "$build/bin/slam_main" --lcm-url "$url" --behind-weight "$behind" "${slam_args[@]}" & pids+=($!)

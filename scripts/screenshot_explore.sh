@@ -27,5 +27,5 @@ bash "$here/scripts/explore.sh" "$world" --port "$port" --speed 1 --build "$buil
   >"$tmp/explore.txt" 2>&1 & pids+=($!)
 sleep "$secs"
 xwd -silent -display ":$display" -name botgui -out "$tmp/shot.xwd"
-python3 "$here/scripts/xwd2png.py" "$tmp/shot.xwd" "$out"
+"$here/scripts/python.sh" "$here/scripts/xwd2png.py" "$tmp/shot.xwd" "$out"
 echo "screenshot_explore.sh: wrote $out"

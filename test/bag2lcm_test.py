@@ -138,5 +138,45 @@ class Bag2LcmTest(unittest.TestCase):
         self.assertNotIn("Traceback", r.stderr)
 
 
+    def test_inputs_that_are_not_bags_are_named(self):
+        # A directory, a ROS 2 bag directory, a PNG, /dev/zero, an empty file, text: each refused with
+        # what it is, exit status 1, no traceback, nothing written.
+        png = os.path.join(self.dir.name, "map.png")
+        with open(png, "wb") as f:
+            f.write(b"\x89PNG\r\n\x1a\n" + bytes(range(256)) * 4)
+        ros2 = os.path.join(self.dir.name, "ros2_bag")
+        os.mkdir(ros2)
+        with open(os.path.join(ros2, "metadata.yaml"), "w") as f:
+            f.write("rosbag2_bagfile_information:\n")
+        empty = os.path.join(self.dir.name, "empty.bag")
+        open(empty, "wb").close()
+        text = os.path.join(self.dir.name, "notes.bag")
+        with open(text, "w") as f:
+            f.write("caf\u00e9 \u00ff not a bag\n")
+        cases = [(self.dir.name, "is a directory"), (ros2, "ROS 2"), (png, "PNG image"),
+                 ("/dev/zero", "not a regular file"), (empty, "empty file"), (text, "not a ROS 1 bag")]
+        for path, what in cases:
+            r = run(path, self.out)
+            self.assertEqual(r.returncode, 1, (path, r.stderr))
+            self.assertIn(path, r.stderr)
+            self.assertIn(what, r.stderr)
+            self.assertNotIn("Traceback", r.stderr)
+            self.assertNotIn("no such file", r.stderr)
+            self.assertFalse(os.path.exists(self.out), path)
+
+    def test_output_is_written_whole_or_not_at_all(self):
+        write_bag(self.bag)
+        # A directory that does not exist: an error naming the output, no traceback.
+        bad_out = os.path.join(self.dir.name, "no", "such", "dir", "x.log")
+        r = run(self.bag, bad_out)
+        self.assertEqual(r.returncode, 1, r.stderr)
+        self.assertIn("x.log", r.stderr)
+        self.assertNotIn("Traceback", r.stderr)
+        # A successful import leaves no temporary beside the output.
+        r = run(self.bag, self.out)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertEqual(sorted(os.listdir(self.dir.name)), ["tiny.bag", "tiny.log"])
+
+
 if __name__ == "__main__":
     unittest.main()

@@ -17,13 +17,14 @@
 #include "common/lcm_convert.hpp"
 #include "common/lcm_log.hpp"
 #include "slam/occupancy_grid_msg.hpp"
+#include "test_process.hpp"
 
 using namespace botlab;
 using namespace botlab::gui;
 
 namespace {
 
-const std::string kBotgui = std::string(BOTLAB_BINARY_DIR) + "/bin/botgui";
+const std::string kBotgui = botlab_test::bin_path("botgui");
 const std::string kRealLog = std::string(BOTLAB_SHARED_DIR) + "/botlab/logs/sweep_drive_square_10mx10m_5cm.log";
 
 std::string temp(const std::string& name) { return ::testing::TempDir() + "/botgui_render_" + name; }
@@ -33,8 +34,7 @@ bool exists(const std::string& p) {
 }
 
 int run(const std::string& args) {
-  const std::string cmd = kBotgui + " --quiet " + args;
-  return std::system(cmd.c_str());
+  return botlab_test::run_command(kBotgui + " --quiet " + args).status;
 }
 
 // A 4 m square room (walls one cell thick at x, y = +-2 m) in a 6 m grid.
@@ -210,12 +210,12 @@ TEST(BotguiRender, RealDriveSquareLog) {
 
 // A shipped log rendered with the slam.log that slam_main wrote from it (skipped until both exist).
 TEST(BotguiRender, ShippedLogWithItsSlamRun) {
-  const std::string slam_main = std::string(BOTLAB_BINARY_DIR) + "/bin/slam_main";
+  const std::string slam_main = botlab_test::bin_path("slam_main");
   const std::string log = std::string(BOTLAB_DATA_DIR) + "/drive_square_10mx10m_5cm.log";
   if (!exists(slam_main) || !exists(log)) GTEST_SKIP() << "needs slam_main and " << log;
   const std::string out = temp("slam_run");
   const std::string cmd = slam_main + " --log " + log + " --out " + out + " --no-progress --quiet";
-  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  ASSERT_EQ(botlab_test::run_command(cmd).status, 0) << cmd;
   const std::string png = temp("slam_run.png");
   ASSERT_EQ(run("--log " + log + " --log " + out + "/slam.log --png " + png + " --hide laser"), 0);
   const cv::Mat img = cv::imread(png);

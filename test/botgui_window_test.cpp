@@ -28,7 +28,7 @@ using namespace std::chrono_literals;
 
 namespace {
 
-const std::string kBotgui = std::string(BOTLAB_BINARY_DIR) + "/bin/botgui";
+const std::string kBotgui = botlab_test::bin_path("botgui");
 const std::string kUrl = "udpm://239.255.76.67:7741?ttl=0";  // this test's own port
 constexpr int kWidth = 800;
 
@@ -60,7 +60,7 @@ int start_xvfb(std::unique_ptr<botlab_test::ChildProcess>* guard) {
         *guard = std::move(xvfb);
         // The socket appears before the server takes clients: wait until xdpyinfo gets an answer.
         const std::string probe = "xdpyinfo -display :" + std::to_string(n) + " >/dev/null 2>&1";
-        for (int k = 0; k < 50 && std::system(probe.c_str()) != 0; ++k) std::this_thread::sleep_for(100ms);
+        for (int k = 0; k < 50 && botlab_test::run_command(probe).status != 0; ++k) std::this_thread::sleep_for(100ms);
         return n;
       }
       std::this_thread::sleep_for(50ms);
@@ -132,7 +132,7 @@ TEST(BotguiWindow, ScreenshotShowsThePublishedMapAndPoseAndARightClickSendsAGoal
     std::this_thread::sleep_for(100ms);
     if (step % 25 != 0) continue;
     const std::string cmd = xwd + " -silent -display " + disp + " -name botgui -out " + shot + " 2>/dev/null";
-    if (std::system(cmd.c_str()) != 0) continue;  // the window may not be mapped yet
+    if (botlab_test::run_command(cmd).status != 0) continue;  // the window may not be mapped yet
     std::string error;
     if (!botlab::test::read_xwd(shot, &img, &error) || img.size() != canvas) continue;
     int walls = 0, dark = 0;
@@ -181,7 +181,7 @@ TEST(BotguiWindow, ScreenshotShowsThePublishedMapAndPoseAndARightClickSendsAGoal
   const auto goal_deadline = std::chrono::steady_clock::now() + 10s;
   for (int tries = 0; !listener.goal && std::chrono::steady_clock::now() < goal_deadline; ++tries) {
     if (tries % 10 == 0) {
-      EXPECT_EQ(std::system(click.c_str()), 0);
+      EXPECT_EQ(botlab_test::run_command(click).status, 0);
     }
     lcm.handleTimeout(100);
   }

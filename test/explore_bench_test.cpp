@@ -39,6 +39,14 @@ TEST(ExploreBench, ObstacleWithTruePosesMeetsTheTargets) {
   expect_targets(explore("obstacle", ExploreSlamMode::kTruth), 0.85);
 }
 
+// A world larger than botlab's 10 m map (a 20 m x 14 m ring corridor): the map grows and exploration goes on
+// past the first map's edge, so with true poses it covers the whole ring and comes home. With the clipped 10 m
+// map it claimed COMPLETE at a sixth of the coverage (no frontier beyond the map's edge).
+TEST(ExploreBench, RingCorridorLargerThanTheFirstMapIsExploredWithTruePoses) {
+  const ExploreResult r = explore("ring_corridor", ExploreSlamMode::kTruth);
+  expect_targets(r, 0.85);
+}
+
 // Full SLAM on the obstacle world: the targets (correlation ~0.91 measured since the worlds' walls are
 // 0.15 m thick; with one-cell walls the truth called the cells just behind a wall free and it was 0.82).
 TEST(ExploreBench, ObstacleFullSlamMeetsTheTargets) {

@@ -210,11 +210,12 @@ void stop_slam_main_with(int sig, const std::string& port) {
   const std::string url = "udpm://239.255.76.67:" + port + "?ttl=0";
   const std::string dir = ::testing::TempDir() + "/slam_signal_" + std::to_string(sig);
   fs::remove_all(dir);
-  ChildProcess slam({botlab_test::bin_path("slam_main"), "--mapping-only", "--pose-channel", "TRUE_POSE", "--lcm-url", url, "--out", dir,
-                     "--quiet"},
-                    {});
+  const std::string slam_out = dir + "_stderr.txt";
+  ChildProcess slam({botlab_test::bin_path("slam_main"), "--mapping-only", "--pose-channel", "TRUE_POSE", "--lcm-url", url,
+                     "--out", dir, "--no-progress"},
+                    {}, slam_out);
   ASSERT_TRUE(slam.started());
-  std::this_thread::sleep_for(std::chrono::milliseconds(700));  // let it subscribe
+  ASSERT_TRUE(botlab_test::wait_for_output(slam, slam_out, "Ctrl-C to stop")) << "slam_main never subscribed";
   {
     ChildProcess player({"/usr/bin/lcm-logplayer", "--speed=4", "--regexp=^(LIDAR|TRUE_POSE)$", "--lcm-url=" + url, log},
                         {});

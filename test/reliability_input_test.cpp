@@ -282,12 +282,16 @@ TEST(LogInput, RandomBytesEndWithoutCrashOrLoop) {
   for (auto& c : noise) c = static_cast<char>(rng());
   std::string syncs;
   for (int i = 0; i < 500; ++i) syncs += std::string("\xed\xa1\xda\x01", 4);
+  // Neither holds a possible event: refused as not a log, before any reading.
   for (const std::string* b : {&noise, &syncs}) {
     const std::string path = temp_path("noise.log");
     write_bytes(path, *b);
-    const ReadResult r = read_poses(path);
-    EXPECT_TRUE(r.xs.empty());
-    EXPECT_EQ(r.stats.events, 0);
+    try {
+      read_poses(path);
+      ADD_FAILURE() << "accepted as a log";
+    } catch (const std::runtime_error& e) {
+      EXPECT_TRUE(contains(e.what(), "not an LCM log")) << e.what();
+    }
   }
 }
 

@@ -252,13 +252,15 @@ TEST(TimeGoingBackwards, StaleOdometryAndAReplayedScanAreIgnoredAndCounted) {
   expect_within_targets_after(r, 0, "localization with time going backwards");
 }
 
-// Poses outside the map: mapping-only with the true poses on a 3 m x 3 m map, from which the robot
-// drives out. The map is clipped, not grown: its geometry stays, the beams that start or end outside
-// are counted and one warning says the map is clipped; what lies inside is still mapped.
+// Poses outside a fixed map (SlamParams::map_grows off, as --map-width etc. ask): mapping-only with the
+// true poses on a 3 m x 3 m map, from which the robot drives out. The map is clipped, not grown: its
+// geometry stays, the beams that start or end outside are counted and one warning says the map is
+// clipped; what lies inside is still mapped.
 TEST(PosesOutsideTheMap, TheMapIsClippedNotGrownAndSaysSo) {
   if (!have_log()) GTEST_SKIP() << "no shipped obstacle log in data/";
   SlamParams p;
   p.mode = SlamMode::kMappingOnly;
+  p.map_grows = false;
   p.map_geometry = GridGeometry{-1.5, -1.5, 0.05, 60, 60};
   Tamper t;
   t.true_pose = [](SlamSystem& s, const pose_xyt_t& m, int64_t ev) { s.on_pose(m, ev); };

@@ -59,15 +59,21 @@ TEST(SlamMappingLive, LogplayerDrivesSlamMainAndTheMapMatchesOffline) {
 
   const std::string dir = ::testing::TempDir() + "/slam_live";
   fs::remove_all(dir);
-  botlab_test::ChildProcess slam({botlab_test::bin_path("slam_main"), "--mapping-only", "--pose-channel", "TRUE_POSE", "--lcm-url", kUrl,
-                            "--out", dir, "--quiet"}, {});
+  const std::string slam_out = ::testing::TempDir() + "/slam_live_stderr.txt";
+  botlab_test::ChildProcess slam({botlab_test::bin_path("slam_main"), "--mapping-only", "--pose-channel", "TRUE_POSE",
+                                  "--lcm-url", kUrl, "--out", dir, "--no-progress"},
+                                 {}, slam_out);
   ASSERT_TRUE(slam.started());
-  std::this_thread::sleep_for(std::chrono::milliseconds(700));  // let it subscribe
+  ASSERT_TRUE(botlab_test::wait_for_output(slam, slam_out, "Ctrl-C to stop")) << "slam_main never subscribed";
   botlab_test::ChildProcess player({"/usr/bin/lcm-logplayer", "--speed=16", "--regexp=^(LIDAR|TRUE_POSE)$",
                               std::string("--lcm-url=") + kUrl, log}, {});
   ASSERT_TRUE(player.started());
   EXPECT_EQ(player.wait_for(std::chrono::seconds(60)), 0) << "lcm-logplayer";
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));  // the last messages in flight
+  // The last maps in flight: wait for the map of every scan the offline run processed (bounded: a datagram
+  // lost on a loaded machine is allowed for below).
+  const auto map_deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  while (listener.count.load() < offline.stats.scans_processed && std::chrono::steady_clock::now() < map_deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
   slam.signal(SIGINT);
   EXPECT_EQ(slam.wait_for(std::chrono::seconds(20)), 0) << "slam_main after SIGINT";
   std::this_thread::sleep_for(std::chrono::milliseconds(200));

@@ -3,12 +3,15 @@
 // the processes a test started are ever signalled (by pid).
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -66,8 +69,13 @@ class ChildProcess {
       if (fd >= 0) ::close(fd);
       return;
     }
+    const pid_t parent = ::getpid();
     pid_ = ::fork();
     if (pid_ == 0) {
+      // A test that aborts (a failed ASSERT under a sanitizer) takes its children with it (the signal
+      // follows the thread that forked: start children from the test's own thread).
+      ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+      if (::getppid() != parent) ::_exit(127);
       ::dup2(fd, STDOUT_FILENO);
       ::dup2(fd, STDERR_FILENO);
       ::execve(args[0], args.data(), envp.data());
@@ -122,5 +130,22 @@ class ChildProcess {
   bool exited_ = false;
   int status_ = -1;
 };
+
+// Waits until the file at `path` (a child's output, see ChildProcess) contains `needle`: the line a live
+// program prints once it has subscribed, so a test publishes only after that event. False on timeout, or
+// at once when `child` has exited without printing it.
+inline bool wait_for_output(ChildProcess& child, const std::string& path, const std::string& needle,
+                            std::chrono::milliseconds timeout = std::chrono::milliseconds(20000)) {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < end) {
+    std::ifstream in(path);
+    std::stringstream text;
+    text << in.rdbuf();
+    if (text.str().find(needle) != std::string::npos) return true;
+    if (!child.alive()) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return false;
+}
 
 }  // namespace botlab_test

@@ -2,6 +2,8 @@
 // the same drawing code as the window. Needs no display.
 #include <cstdio>
 #include <iostream>
+#include <string_view>
+#include <vector>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
@@ -9,6 +11,7 @@
 #include "botgui/botgui_options.hpp"
 #include "botgui/draw.hpp"
 #include "botgui/lcm_log_replay.hpp"
+#include "common/atomic_file.hpp"
 #include "common/time_utils.hpp"
 
 namespace botlab::gui {
@@ -53,10 +56,13 @@ int write_png(const BotguiOptions& opt, Renderer& renderer, cv::Size size) {
       fitted_view(model.state(), size, renderer.style(), opt.fit == "map", opt.layers.align_odometry);
   cv::Mat canvas(size, CV_8UC3);
   renderer.draw(model.state(), view, opt.layers, Cursor{}, &canvas);
-  if (!cv::imwrite(opt.png, canvas)) {
-    std::cerr << "botgui: cannot write " << opt.png << "\n";
+  // Encoded in memory, then written atomically with every write checked (imwrite reports no full disk).
+  std::vector<uint8_t> png;
+  if (!cv::imencode(".png", canvas, png)) {
+    std::cerr << "botgui: " << opt.png << ": cannot encode the PNG\n";
     return 1;
   }
+  write_file_atomic(opt.png, std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
   if (!opt.quiet) {
     std::printf("botgui: wrote %s (%dx%d) at t = %.2f s, %lld messages\n", opt.png.c_str(), size.width, size.height,
                 utime_to_seconds(replay.last_fed_utime() - t0), static_cast<long long>(model.state().messages));

@@ -31,7 +31,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> show, hide;
   app.add_option("--show", show, "layers to turn on: " + layer_names())->delimiter(',');
   app.add_option("--hide", hide, "layers to turn off (same names)")->delimiter(',');
-  app.add_flag("--quiet", opt.quiet, "headless: no progress messages");
+  app.add_flag("-q,--quiet", opt.quiet, "headless: no progress messages");
   CLI11_PARSE(app, argc, argv);
 
   for (const auto& name : show) {

@@ -43,6 +43,10 @@ void StateModel::note_event_time(int64_t utime) {
   ++state_.messages;
 }
 
+void StateModel::on_pose_stream_restart(PoseSource source) {
+  state_.poses[static_cast<int>(source)].recent.clear();
+}
+
 void StateModel::on_map(const occupancy_grid_t& msg) {
   OccupancyGrid grid;
   std::string error;

@@ -49,6 +49,11 @@ class StateModel {
   void on_goal_sent(const Pose2D& goal) { state_.last_goal = goal; }
   // The log or receive time of a message, for the time shown and --at.
   void note_event_time(int64_t utime);
+  // A pose stream restarted elsewhere in time (common/stream_clock.hpp): its timed poses on the old clock
+  // are forgotten, so scans are placed with the new ones.
+  void on_pose_stream_restart(PoseSource source);
+  // A message the live feed refused (its stamp is an outlier of its stream): shown as the last error.
+  void on_refused(const std::string& what) { reject(what); }
 
   void clear_traces();
   void set_frontier_finder(FrontierFinder finder) { frontier_finder_ = std::move(finder); }

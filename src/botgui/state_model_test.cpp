@@ -158,14 +158,15 @@ TEST(StateModel, RejectsANonFinitePose) {
 }
 
 TEST(StateModel, ComputesFrontierCellsOfEveryMapByDefault) {
-  // Free on the left half, unknown on the right: the frontier is the free column next to the unknown.
+  // Free on the left half inside walls along the grid's edges, unknown on the right: the frontier is the
+  // free column next to the unknown (free cells on the grid's edge would be frontier cells too).
   OccupancyGrid g(GridGeometry{0.0, 0.0, 0.05, 20, 10}, 0);
   for (int y = 0; y < 10; ++y) {
-    for (int x = 0; x < 10; ++x) g(x, y) = -60;
+    for (int x = 0; x < 10; ++x) g(x, y) = (x == 0 || y == 0 || y == 9) ? 100 : -60;
   }
   StateModel m;
   m.on_map(grid_to_msg(g, 1));
-  ASSERT_EQ(m.state().frontier_cells.size(), 10u);
+  ASSERT_EQ(m.state().frontier_cells.size(), 8u);
   for (const CellIndex& c : m.state().frontier_cells) EXPECT_EQ(c.x, 9);
   StateModelParams off;
   off.compute_frontiers = false;

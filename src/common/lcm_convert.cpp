@@ -13,9 +13,14 @@ bool scan_from_msg(const lidar_t& msg, const ScanImportParams& p, LaserScan* out
     if (error) *error = "lidar_t.num_ranges is " + std::to_string(n) + " (no beams)";
     return false;
   }
+  // Every array, intensities too: a message whose arrays disagree with num_ranges cannot be encoded
+  // (lcm-gen writes num_ranges elements of each) and was not built by a driver that knew its beams.
   if (msg.ranges.size() != static_cast<size_t>(n) || msg.thetas.size() != static_cast<size_t>(n) ||
-      msg.times.size() != static_cast<size_t>(n)) {
-    if (error) *error = "lidar_t arrays do not match num_ranges";
+      msg.times.size() != static_cast<size_t>(n) || msg.intensities.size() != static_cast<size_t>(n)) {
+    if (error)
+      *error = "lidar_t arrays do not match num_ranges " + std::to_string(n) + " (ranges " +
+               std::to_string(msg.ranges.size()) + ", thetas " + std::to_string(msg.thetas.size()) + ", times " +
+               std::to_string(msg.times.size()) + ", intensities " + std::to_string(msg.intensities.size()) + ")";
     return false;
   }
   // Far beyond any clock (2^62 us is 146,000 years): garbage, and times derived from it would overflow.

@@ -69,3 +69,58 @@ TEST(ScanFromMsg, RoundTripThroughMessage) {
   EXPECT_EQ(back.thetas, m.thetas);
   EXPECT_EQ(back.times, m.times);
 }
+
+TEST(ScanFromMsg, RejectsAnyArrayLengthDisagreeingWithNumRanges) {
+  for (int which = 0; which < 4; ++which) {
+    for (int delta : {-1, 1}) {
+      lidar_t m = make_msg(10, 1000000, 1000);
+      std::vector<float>* f = which == 0 ? &m.ranges : which == 1 ? &m.thetas : which == 3 ? &m.intensities : nullptr;
+      if (f != nullptr) f->resize(10 + delta);
+      else m.times.resize(10 + delta);
+      LaserScan s;
+      std::string err;
+      EXPECT_FALSE(scan_from_msg(m, {}, &s, &err)) << which << " " << delta;
+      EXPECT_NE(err.find("num_ranges"), std::string::npos) << err;
+    }
+  }
+  lidar_t fewer = make_msg(10, 1000000, 1000);
+  fewer.num_ranges = 5;  // num_ranges smaller than the arrays
+  EXPECT_FALSE(scan_from_msg(fewer, {}, nullptr, nullptr));
+}
+
+// Hostile beam times: whatever the message says, the beams get times within the scan's span around its
+// utime (moved onto utime's clock or spread over the period), non-decreasing.
+TEST(ScanFromMsg, BeamTimesOutsideTheScansSpanAreReplaced) {
+  const int64_t utime = 1'700'000'000'000'000;
+  ScanImportParams p;
+  const int64_t period = static_cast<int64_t>(p.scan_period_s * 1e6);
+  std::vector<std::vector<int64_t>> cases;
+  cases.push_back(std::vector<int64_t>(50, 0));          // all zero
+  cases.push_back(std::vector<int64_t>(50, utime));      // all at once
+  std::vector<int64_t> v(50);
+  for (int i = 0; i < 50; ++i) v[i] = utime + 4000 * i;
+  v[49] = INT64_MAX;  // one beam in the far future
+  cases.push_back(v);
+  v[49] = utime + 4000 * 49;
+  v[0] = INT64_MIN;  // one in the far past
+  cases.push_back(v);
+  for (int i = 0; i < 50; ++i) v[i] = utime - 4000 * i;  // backwards
+  cases.push_back(v);
+  for (int i = 0; i < 50; ++i) v[i] = 3'600'000'000 + 4000 * i;  // another clock
+  cases.push_back(v);
+  for (int i = 0; i < 50; ++i) v[i] = utime + 1'000'000 * i;  // spanning 49 s
+  cases.push_back(v);
+  for (std::size_t c = 0; c < cases.size(); ++c) {
+    lidar_t m = make_msg(50, utime, 4000);
+    m.times = cases[c];
+    LaserScan s;
+    ASSERT_TRUE(scan_from_msg(m, p, &s, nullptr)) << c;
+    for (std::size_t i = 0; i < s.times.size(); ++i) {
+      if (i > 0) {
+        EXPECT_GE(s.times[i], s.times[i - 1]) << c << " beam " << i;
+      }
+      EXPECT_GE(s.times[i], utime - static_cast<int64_t>(1e6 * p.max_clock_offset_s)) << c << " beam " << i;
+      EXPECT_LE(s.times[i], utime + static_cast<int64_t>(1e6 * p.max_clock_offset_s) + 4 * period) << c << " beam " << i;
+    }
+  }
+}

@@ -69,13 +69,16 @@ inline bool array_length_fits(const ArrayLayout& l, const uint8_t* data, int len
 }  // namespace lcm_wire
 
 // Decodes `len` bytes as Msg. Returns false (and leaves *out unspecified) when the fingerprint is not
-// Msg's, an array length is negative or larger than the bytes present, or the body is short.
+// Msg's, an array length is negative or larger than the bytes present, or the body is short -- or
+// longer than the message: an LCM message has no padding, so bytes left over mean the length field
+// lies (a lidar_t whose num_ranges is smaller than the arrays sent would decode each array from the
+// previous one's bytes: ranges read as angles, misaligned beams).
 template <class Msg>
 bool decode_message(const void* data, int len, Msg* out) {
   if (data == nullptr || len < 8) return false;
   if (!lcm_wire::array_length_fits(lcm_wire::Layout<Msg>::value, static_cast<const uint8_t*>(data), len))
     return false;
-  return out->decode(data, 0, len) >= 0;
+  return out->decode(data, 0, len) == len;
 }
 
 }  // namespace botlab

@@ -115,3 +115,30 @@ TEST(LcmDecode, RefusesShortBuffersAndOtherFingerprints) {
   lidar_t l;
   EXPECT_FALSE(decode_message(bytes.data(), static_cast<int>(bytes.size()), &l));
 }
+
+// A length field smaller than the arrays sent: lcm-gen's decode reads each array from the previous one's
+// bytes (ranges as angles) and ignores what is left. The bytes left over give the lie away.
+TEST(LcmDecode, RefusesALengthFieldSmallerThanTheArraysSent) {
+  for (int32_t smaller : {0, 1, 100, 359}) {
+    auto bytes = encode(lidar(360));
+    set_be_int32(bytes, lcm_wire::Layout<lidar_t>::value.length_offset, smaller);
+    lidar_t m;
+    EXPECT_FALSE(decode_message(bytes.data(), static_cast<int>(bytes.size()), &m)) << smaller;
+  }
+  auto g = encode(grid(50));
+  set_be_int32(g, lcm_wire::Layout<occupancy_grid_t>::value.length_offset, 10);
+  occupancy_grid_t gm;
+  EXPECT_FALSE(decode_message(g.data(), static_cast<int>(g.size()), &gm));
+}
+
+TEST(LcmDecode, RefusesTrailingBytes) {
+  pose_xyt_t p{};
+  auto bytes = encode(p);
+  bytes.push_back(0);
+  pose_xyt_t back;
+  EXPECT_FALSE(decode_message(bytes.data(), static_cast<int>(bytes.size()), &back));
+  auto l = encode(lidar(3));
+  l.insert(l.end(), 24, 0);  // room for one more beam than num_ranges says
+  lidar_t lm;
+  EXPECT_FALSE(decode_message(l.data(), static_cast<int>(l.size()), &lm));
+}

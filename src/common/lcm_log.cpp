@@ -2,19 +2,25 @@
 
 #include <sys/stat.h>
 
+#include <algorithm>
+#include <cerrno>
 #include <cstring>
 #include <iostream>
 
 namespace botlab {
 
 LogReader::LogReader(const std::string& path) : path_(path) {
-  std::FILE* probe = std::fopen(path.c_str(), "rb");
-  if (probe == nullptr) throw std::runtime_error(path + ": cannot open log file (" + std::strerror(errno) + ")");
-  std::fseek(probe, 0, SEEK_END);
-  file_size_ = std::ftell(probe);
-  std::fclose(probe);
+  // stat first: opening a FIFO would block, and a device (/dev/zero) is no log file.
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0)
+    throw std::runtime_error(path + ": cannot open log file (" + std::strerror(errno) + ")");
+  if (S_ISDIR(st.st_mode)) throw std::runtime_error(path + ": is a directory, not an LCM log file");
+  if (!S_ISREG(st.st_mode))
+    throw std::runtime_error(path + ": not a regular file (an LCM log is read from a file, not a device or pipe)");
+  file_size_ = static_cast<int64_t>(st.st_size);
   log_ = std::make_unique<lcm::LogFile>(path, "r");
-  if (!log_->good()) throw std::runtime_error(path + ": not a readable LCM log file");
+  if (!log_->good()) throw std::runtime_error(path + ": cannot open log file (" + std::strerror(errno) + ")");
+  check_first_event();
   warn_ = [this](const std::string& w) { std::cerr << path_ << ": warning: " << w << "\n"; };
 }
 
@@ -33,6 +39,9 @@ namespace {
 constexpr uint32_t kLogSyncWord = 0xEDA1DA01u;  // starts every event of an lcm-logger file
 constexpr int32_t kMaxChannelLength = 1000;     // LCM's own limit on a log event's channel name
 constexpr int kEventHeaderBytes = 24;           // int64 eventnum, int64 timestamp, int32 channel, int32 data
+// No botlab message comes near this (the largest, a map at the growth limit, is 64 MB): a longer event
+// is a corrupt header, never an allocation.
+constexpr int32_t kMaxEventDataBytes = 256 << 20;
 
 uint64_t read_be(const uint8_t* p, int bytes) {
   uint64_t v = 0;
@@ -40,6 +49,35 @@ uint64_t read_be(const uint8_t* p, int bytes) {
   return v;
 }
 }  // namespace
+
+// lcm-logger writes an event at byte 0. A file with no sync word and possible event header in its first
+// kProbeBytes (a text file, an image, a copy of /dev/zero) is not a log, and is refused before the
+// resynchronising reader would scan all of it for events that are not there. Some leading garbage is
+// allowed: step() skips it, as it skips corrupt bytes between events.
+void LogReader::check_first_event() {
+  if (file_size_ == 0) return;  // an empty log: no events
+  constexpr size_t kProbeBytes = 64 * 1024;
+  std::FILE* f = log_->getFilePtr();
+  std::vector<uint8_t> b(kProbeBytes + 4 + kEventHeaderBytes);
+  const size_t n = std::fread(b.data(), 1, b.size(), f);
+  std::rewind(f);
+  bool rejected = false;
+  for (size_t i = 0; i + 4 <= std::min(n, kProbeBytes + 4); ++i) {
+    if (static_cast<uint32_t>(read_be(&b[i], 4)) != kLogSyncWord) continue;
+    // A log of one event cut inside its header: reported as truncation.
+    if (i + 4 + kEventHeaderBytes > n) {
+      if (!rejected) return;
+      break;
+    }
+    const auto channel_len = static_cast<int32_t>(read_be(&b[i + 4 + 16], 4));
+    const auto data_len = static_cast<int32_t>(read_be(&b[i + 4 + 20], 4));
+    if (channel_len > 0 && channel_len < kMaxChannelLength && data_len >= 0 && data_len <= kMaxEventDataBytes)
+      return;
+    rejected = true;
+  }
+  throw std::runtime_error(path_ + ": not an LCM log file (no event in its first " +
+                           std::to_string(kProbeBytes / 1024) + " KiB)");
+}
 
 // Reads events in lcm-logger's format itself (LCM's reader ends the log at the first corrupt event
 // header and allocates whatever length a corrupt header claims). Like LCM's, it finds each event by
@@ -63,7 +101,8 @@ bool LogReader::step() {
     const auto channel_len = static_cast<int32_t>(read_be(h + 16, 4));
     const auto data_len = static_cast<int32_t>(read_be(h + 20, 4));
     const int64_t body_pos = header_pos + kEventHeaderBytes;
-    const bool lengths_ok = channel_len > 0 && channel_len < kMaxChannelLength && data_len >= 0;
+    const bool lengths_ok =
+        channel_len > 0 && channel_len < kMaxChannelLength && data_len >= 0 && data_len <= kMaxEventDataBytes;
     const int64_t event_end = body_pos + channel_len + static_cast<int64_t>(data_len);
     if (!lengths_ok || (event_end > file_size_ && event_end > current_file_size())) {
       ++stats_.resyncs;
@@ -121,19 +160,83 @@ double LogReader::progress() const {
   return pos < 0 ? 0.0 : static_cast<double>(pos) / static_cast<double>(file_size_);
 }
 
-LogWriter::LogWriter(const std::string& path) : path_(path) {
-  log_ = std::make_unique<lcm::LogFile>(path, "w");
-  if (!log_->good()) throw std::runtime_error(path + ": cannot create log file");
+LogWriter::LogWriter(const std::string& path, LogWriteMode mode) : path_(path) {
+  if (mode == LogWriteMode::kAtomic) {
+    atomic_ = std::make_unique<AtomicFile>(path);
+  } else {
+    file_ = std::fopen(path.c_str(), "wb");
+    if (file_ == nullptr) throw FileWriteError(path + ": cannot create log file: " + std::strerror(errno));
+  }
+}
+
+LogWriter::~LogWriter() {
+  // kAtomic: an unclosed log was not finished (an error or an exception on the way): the temporary is
+  // removed (AtomicFile's destructor). kDirect: every event was written whole, so what was recorded is
+  // a valid log: keep it. close() is the way to learn about a failure.
+  if (atomic_ || failed_ || closed_) {
+    if (file_ != nullptr) std::fclose(file_);
+    return;
+  }
+  try {
+    close();
+  } catch (const std::exception& e) {
+    std::cerr << e.what() << "\n";
+  }
+}
+
+void LogWriter::put(const void* data, size_t len) {
+  if (atomic_) {
+    atomic_->write(data, len);
+    return;
+  }
+  if (file_ == nullptr) throw FileWriteError(path_ + ": write after close");
+  errno = 0;
+  if (std::fwrite(data, 1, len, file_) != len) throw FileWriteError(path_ + ": write failed: " + std::strerror(errno));
 }
 
 void LogWriter::write_raw(const std::string& channel, int64_t log_utime, const void* data, int len) {
-  lcm::LogEvent ev;
-  ev.eventnum = next_event_++;
-  ev.timestamp = log_utime;
-  ev.channel = channel;
-  ev.datalen = len;
-  ev.data = const_cast<void*>(data);
-  if (log_->writeEvent(&ev) != 0) throw std::runtime_error(path_ + ": write failed");
+  if (len < 0 || channel.empty() || channel.size() >= static_cast<size_t>(kMaxChannelLength))
+    throw std::invalid_argument(path_ + ": cannot log an event on channel '" + channel + "' of " +
+                                std::to_string(len) + " bytes");
+  if (failed_) throw FileWriteError(path_ + ": an earlier write failed");
+  // lcm-logger's event: sync word, event number, timestamp, channel length, data length (big-endian),
+  // then the channel name (no terminator) and the data.
+  uint8_t h[4 + kEventHeaderBytes];
+  auto be = [&h](int at, uint64_t v, int bytes) {
+    for (int i = 0; i < bytes; ++i) h[at + i] = static_cast<uint8_t>(v >> (8 * (bytes - 1 - i)));
+  };
+  be(0, kLogSyncWord, 4);
+  be(4, static_cast<uint64_t>(next_event_), 8);
+  be(12, static_cast<uint64_t>(log_utime), 8);
+  be(20, channel.size(), 4);
+  be(24, static_cast<uint64_t>(len), 4);
+  try {
+    put(h, sizeof h);
+    put(channel.data(), channel.size());
+    put(data, static_cast<size_t>(len));
+  } catch (...) {
+    failed_ = true;
+    throw;
+  }
+  ++next_event_;
+}
+
+void LogWriter::close() {
+  if (closed_) return;
+  closed_ = true;
+  if (atomic_) {
+    atomic_->commit();
+    return;
+  }
+  std::FILE* f = file_;
+  file_ = nullptr;
+  errno = 0;
+  if (std::fflush(f) != 0) {
+    const int err = errno;
+    std::fclose(f);
+    throw FileWriteError(path_ + ": write failed: " + std::strerror(err));
+  }
+  if (std::fclose(f) != 0) throw FileWriteError(path_ + ": cannot close: " + std::strerror(errno));
 }
 
 }  // namespace botlab

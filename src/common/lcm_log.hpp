@@ -15,6 +15,7 @@
 
 #include <lcm/lcm-cpp.hpp>
 
+#include "common/atomic_file.hpp"
 #include "common/lcm_decode.hpp"
 
 namespace botlab {
@@ -33,7 +34,8 @@ struct LogReadStats {
 
 class LogReader {
  public:
-  // Throws std::runtime_error naming the file when it cannot be opened.
+  // Throws std::runtime_error naming the file when it cannot be opened, is not a regular file, or does
+  // not start with an LCM event (not a log).
   explicit LogReader(const std::string& path);
 
   // Registers a handler for a channel: fn(msg, log_utime). One handler per channel (the last wins).
@@ -77,6 +79,7 @@ class LogReader {
  private:
   static bool has_fingerprint(const void* data, int64_t hash);
   bool end_of_log();
+  void check_first_event();
   int64_t current_file_size();
   void warn_once(const std::string& key, const std::string& text);
 
@@ -93,22 +96,42 @@ class LogReader {
   LogReadStats stats_;
 };
 
+// kDirect: the file grows as events are written (a recorder others may read while it runs).
+// kAtomic: events go to a temporary beside it, renamed to the path by close(), so a killed or failed
+// writer never leaves a log under the final name (common/atomic_file.hpp); destroyed without close(),
+// it removes the temporary.
+enum class LogWriteMode { kDirect, kAtomic };
+
 class LogWriter {
  public:
-  // Throws std::runtime_error naming the file when it cannot be created.
-  explicit LogWriter(const std::string& path);
+  // Throws FileWriteError (common/atomic_file.hpp) naming the file when it cannot be created.
+  explicit LogWriter(const std::string& path, LogWriteMode mode = LogWriteMode::kDirect);
+  // kDirect: closes unless a write failed (a failure to close is printed to stderr). kAtomic: removes
+  // the temporary unless close() was called.
+  ~LogWriter();
+  LogWriter(const LogWriter&) = delete;
+  LogWriter& operator=(const LogWriter&) = delete;
+
   template <class Msg>
   void write(const std::string& channel, int64_t log_utime, const Msg& msg) {
     std::vector<uint8_t> buf(msg.getEncodedSize());
     msg.encode(buf.data(), 0, static_cast<int>(buf.size()));
     write_raw(channel, log_utime, buf.data(), static_cast<int>(buf.size()));
   }
+  // Throws FileWriteError naming the file when the write fails (a full disk); the writer then refuses
+  // further events.
   void write_raw(const std::string& channel, int64_t log_utime, const void* data, int len);
+  // Flushes and closes, checked (kAtomic: fsync and rename). Throws FileWriteError.
+  void close();
   const std::string& path() const { return path_; }
 
  private:
+  void put(const void* data, size_t len);
   std::string path_;
-  std::unique_ptr<lcm::LogFile> log_;
+  std::unique_ptr<AtomicFile> atomic_;
+  std::FILE* file_ = nullptr;
+  bool failed_ = false;
+  bool closed_ = false;
   int64_t next_event_ = 0;
 };
 

@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <fstream>
+#include <unistd.h>
 
 #include <lcmtypes/odometry_t.hpp>
 #include <lcmtypes/pose_xyt_t.hpp>
@@ -109,4 +110,49 @@ TEST(LcmLog, OnAnySeesEveryEventRawBeforeTypedHandlers) {
   EXPECT_EQ(seen[0], "TRUE_POSE:" + std::to_string(pose_xyt_t{}.getEncodedSize()) + "@10");
   EXPECT_EQ(seen[1], "typed");
   EXPECT_EQ(seen[2], "MBOT_TIMESYNC:" + std::to_string(timestamp_t{}.getEncodedSize()) + "@20");
+}
+
+TEST(LcmLog, ADeviceATextFileOrADirectoryIsNotALog) {
+  for (const std::string p : {"/dev/zero", "/dev/null", "/"}) {
+    try {
+      LogReader r(p);
+      FAIL() << p << " accepted";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << e.what();
+    }
+  }
+  const std::string text = temp_path("text.log");
+  std::ofstream(text) << "this is not a log\n";
+  try {
+    LogReader r(text);
+    FAIL() << "a text file accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("not an LCM log"), std::string::npos) << e.what();
+  }
+}
+
+TEST(LcmLog, AnAtomicWriterShowsTheLogOnlyWhenClosed) {
+  const std::string path = temp_path("atomic.log");
+  std::remove(path.c_str());
+  {
+    LogWriter w(path, LogWriteMode::kAtomic);
+    timestamp_t t;
+    t.utime = 1;
+    w.write("T", 1, t);
+    EXPECT_NE(::access(path.c_str(), F_OK), 0);
+    w.close();
+  }
+  LogReader r(path);
+  EXPECT_EQ(r.run().events, 1);
+}
+
+TEST(LcmLog, AWriteOntoAFullDeviceIsAnError) {
+  if (::access("/dev/full", W_OK) != 0) GTEST_SKIP() << "no writable /dev/full";
+  std::vector<uint8_t> big(1 << 16);
+  auto write_all = [&] {
+    LogWriter w("/dev/full");
+    for (int i = 0; i < 4; ++i) w.write_raw("X", i, big.data(), static_cast<int>(big.size()));
+    w.close();
+  };
+  EXPECT_THROW(write_all(), FileWriteError);
 }

@@ -9,6 +9,16 @@ namespace botlab {
 std::optional<TimedPose> OdometryContinuity::correct(const TimedPose& raw, bool* jumped) {
   *jumped = false;
   if (!std::isfinite(raw.pose.x) || !std::isfinite(raw.pose.y) || !std::isfinite(raw.pose.theta)) return std::nullopt;
+  if (std::fabs(raw.pose.x) > params_.max_abs_coordinate_m || std::fabs(raw.pose.y) > params_.max_abs_coordinate_m)
+    return std::nullopt;
+  if (restarting_ && have_last_) {
+    // The first message of a restarted stream: no motion from the last continuous pose.
+    correction_ = compose(compose(correction_, last_raw_.pose), inverse(raw.pose));
+    restarting_ = false;
+    last_raw_ = raw;
+    return TimedPose{raw.utime, compose(correction_, raw.pose)};
+  }
+  restarting_ = false;
   if (have_last_ && raw.utime <= last_raw_.utime) return TimedPose{raw.utime, compose(correction_, raw.pose)};
   if (params_.enabled && have_last_) {
     // In double: stamps from a corrupt message may lie further apart than int64 can subtract.
@@ -30,5 +40,7 @@ std::optional<TimedPose> OdometryContinuity::correct(const TimedPose& raw, bool*
   last_raw_ = raw;
   return TimedPose{raw.utime, compose(correction_, raw.pose)};
 }
+
+void OdometryContinuity::restart() { restarting_ = true; }
 
 }  // namespace botlab

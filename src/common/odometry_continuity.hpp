@@ -25,6 +25,9 @@ struct OdometryContinuityParams {
   double max_turn_rate_radps = 10.0;
   double translation_allowance_m = 1.5;
   double rotation_allowance_rad = 1.5;
+  // Coordinates beyond this are no odometry (a random body that decodes, a corrupt value): refused like
+  // NaN, since composing frames with them would lose every digit of the real motion.
+  double max_abs_coordinate_m = 1e5;
 };
 
 class OdometryContinuity {
@@ -34,8 +37,12 @@ class OdometryContinuity {
   // The odometry pose in the continuous frame. Sets *jumped when this message's step from the previous
   // one was implausible (and was replaced by no motion). Messages not after the previous one in time
   // are passed through in the current frame and leave the state alone (the pose buffer rejects them).
-  // Nothing for a pose with a NaN or infinite field: it is unusable and is not remembered either.
+  // Nothing for a pose with a NaN or infinite field, or coordinates beyond max_abs_coordinate_m: it is
+  // unusable and is not remembered either.
   std::optional<TimedPose> correct(const TimedPose& raw, bool* jumped);
+  // The stream restarted elsewhere in time (a rebooted robot, a replayed log; common/stream_clock.hpp):
+  // the next message starts the new stream at the last continuous pose, whatever its stamp and pose.
+  void restart();
 
   int64_t jumps() const { return jumps_; }
   // The step of the last jump, in the raw odometry (for the warning).
@@ -45,6 +52,7 @@ class OdometryContinuity {
  private:
   OdometryContinuityParams params_;
   bool have_last_ = false;
+  bool restarting_ = false;
   TimedPose last_raw_;
   Pose2D correction_;  // continuous = compose(correction_, raw)
   int64_t jumps_ = 0;

@@ -108,3 +108,30 @@ TEST(OdometryContinuity, RoughImportedStepsAreNotJumps) {
   c.correct({1'020'000, {0.9, 2.5, 0.7}}, &jumped);  // 2.5 m in 10 ms: a reset
   EXPECT_TRUE(jumped);
 }
+
+TEST(OdometryContinuity, ARestartedStreamContinuesFromTheLastPose) {
+  OdometryContinuity c;
+  bool jumped = false;
+  for (int k = 0; k < 50; ++k) c.correct(driving(k), &jumped);
+  const Pose2D before = driving(49).pose;
+  c.restart();
+  // The robot rebooted: its odometry starts again at zero, stamped an hour earlier.
+  const TimedPose first = *c.correct({driving(0).utime - 3'600'000'000, {0.0, 0.0, 0.0}}, &jumped);
+  EXPECT_NEAR(first.pose.x, before.x, 1e-9);
+  EXPECT_NEAR(first.pose.y, before.y, 1e-9);
+  const TimedPose next = *c.correct({driving(1).utime - 3'600'000'000, {0.01, 0.0, 0.0}}, &jumped);
+  EXPECT_FALSE(jumped);
+  EXPECT_NEAR(distance(next.pose, first.pose), 0.01, 1e-9);
+}
+
+TEST(OdometryContinuity, AbsurdCoordinatesAreRefused) {
+  OdometryContinuity c;
+  bool jumped = false;
+  ASSERT_TRUE(c.correct({1'000'000, {1.0, 0.0, 0.0}}, &jumped));
+  EXPECT_FALSE(c.correct({1'020'000, {3e30, 0.0, 0.0}}, &jumped));
+  EXPECT_FALSE(c.correct({1'040'000, {1.0, -1e9, 0.0}}, &jumped));
+  const auto next = c.correct({1'060'000, {1.01, 0.0, 0.0}}, &jumped);
+  ASSERT_TRUE(next);
+  EXPECT_FALSE(jumped);
+  EXPECT_DOUBLE_EQ(next->pose.x, 1.01);
+}

@@ -4,6 +4,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -34,8 +35,12 @@ struct Fd {
 
 ByteSource open_text_source(const std::string& path, int64_t* size_hint) {
   auto fd = std::make_shared<Fd>();
-  fd->fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  // O_NONBLOCK for the open only: a FIFO without a writer would block open(2) for ever; reads then
+  // block as usual (and end at once when no one writes).
+  fd->fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
   if (fd->fd < 0) throw TextInputError(path + ": cannot open (" + std::strerror(errno) + ")");
+  const int flags = ::fcntl(fd->fd, F_GETFL);
+  if (flags >= 0) ::fcntl(fd->fd, F_SETFL, flags & ~O_NONBLOCK);
   struct stat st {};
   if (::fstat(fd->fd, &st) != 0) throw TextInputError(path + ": cannot read (" + std::strerror(errno) + ")");
   if (S_ISDIR(st.st_mode)) throw TextInputError(path + ": is a directory, not a text file");
@@ -77,12 +82,15 @@ bool LineReader::fill() {
     pos_ = 0;
   }
   const std::size_t old = buf_.size();
+  // One byte past the limit at most, to tell "exactly at the limit" from "longer".
+  const int64_t allowed = std::max<int64_t>(1, limits_.max_total_bytes - consumed_ + 1);
+  const std::size_t want = static_cast<std::size_t>(std::min<int64_t>(kChunkBytes, allowed));
   try {
-    buf_.resize(old + kChunkBytes);
+    buf_.resize(old + want);
   } catch (const std::bad_alloc&) {
     fail(std::to_string(scan_line_) + ": out of memory");
   }
-  const std::size_t n = source_(&buf_[old], kChunkBytes);
+  const std::size_t n = source_(&buf_[old], want);
   buf_.resize(old + n);
   if (n == 0) {
     eof_ = true;
@@ -97,31 +105,27 @@ bool LineReader::fill() {
 }
 
 bool LineReader::next(std::string* line) {
-  std::size_t scanned = pos_;
+  std::size_t scanned = pos_;  // no '\n' in [pos_, scanned)
   for (;;) {
     const std::size_t nl = buf_.find('\n', scanned);
+    const std::size_t end = nl == std::string::npos ? buf_.size() : nl;
+    if (end - pos_ > limits_.max_line_bytes)
+      fail(std::to_string(line_ + 1) + ": line longer than the limit of " + std::to_string(limits_.max_line_bytes) +
+           " bytes (not a text file of the expected kind?)");
     if (nl != std::string::npos) {
-      if (nl - pos_ > limits_.max_line_bytes) break;
       line->assign(buf_, pos_, nl - pos_);
       pos_ = nl + 1;
       break;
     }
-    if (buf_.size() - pos_ > limits_.max_line_bytes) break;
-    scanned = buf_.size();
-    const std::size_t keep = pos_;
+    const std::size_t searched = buf_.size() - pos_;
     if (!fill()) {
-      if (buf_.size() == pos_) return false;
+      if (pos_ == buf_.size()) return false;
       line->assign(buf_, pos_, std::string::npos);  // the last line has no newline
       pos_ = buf_.size();
-      ++line_;
-      if (!line->empty() && line->back() == '\r') line->pop_back();
-      return true;
+      break;
     }
-    scanned -= keep;  // fill() moved the unreturned bytes to the front
+    scanned = pos_ + searched;  // fill() moved the unreturned bytes to the front
   }
-  if (pos_ == 0 || buf_[pos_ - 1] != '\n' || line->size() > limits_.max_line_bytes)
-    fail(std::to_string(line_ + 1) + ": line longer than the limit of " + std::to_string(limits_.max_line_bytes) +
-         " bytes (not a text file of the expected kind?)");
   ++line_;
   if (!line->empty() && line->back() == '\r') line->pop_back();
   return true;

@@ -7,9 +7,11 @@
 
 namespace botlab {
 
-// Writes poses (z = 0, rotation about z). Throws std::runtime_error naming the file on failure.
+// Writes poses (z = 0, rotation about z), atomically (common/atomic_file.hpp). Throws std::runtime_error
+// naming the file on failure.
 void write_tum(const std::string& path, const std::vector<TimedPose>& poses);
-// Reads a TUM file. Throws std::runtime_error naming the file and line of the first bad line.
+// Reads a TUM file, bounded (common/text_input.hpp). Throws std::runtime_error naming the file and line of
+// the first bad line (or of the first byte that is not text).
 std::vector<TimedPose> read_tum(const std::string& path);
 
 }  // namespace botlab

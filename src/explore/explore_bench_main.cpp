@@ -11,6 +11,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "common/atomic_file.hpp"
 #include "common/tum.hpp"
 #include "explore/explore_log.hpp"
 #include "explore/explore_loop.hpp"
@@ -62,6 +63,14 @@ int main(int argc, char** argv) {
       ->capture_default_str()->group(slam_group);
   app.add_option("--sigma-hit", pf.sensor.sigma_hit_m, "sensor model: hit spread, metres")->capture_default_str()
       ->group(slam_group);
+  app.add_option("--map-max-range", p.slam.mapping.max_range_m, "mapping: beams are used up to this range, metres")
+      ->capture_default_str()->check(CLI::PositiveNumber)->group(slam_group);
+  bool fixed_map = false;
+  app.add_flag("--fixed-map", fixed_map, "SLAM's map fixed to the world's grid (clipped) instead of growing")
+      ->group(slam_group);
+  app.add_flag("--ml-estimate,!--no-ml-estimate", p.slam.slam_ml_estimate,
+               "full SLAM: the estimate is the scan's most likely pose near the filter's")
+      ->capture_default_str()->group(slam_group);
   app.add_flag("--loop-closure,!--no-loop-closure", p.slam.slam_loop_closure,
                "full SLAM: pose graph with loop closures, the map rebuilt at the optimised poses")
       ->capture_default_str()->group(slam_group);
@@ -115,6 +124,10 @@ int main(int argc, char** argv) {
   World world;
   try {
     world = load_world(world_path);
+    if (fixed_map) {
+      p.slam.map_grows = false;
+      p.slam.map_geometry = world.ground_truth().geometry();
+    }
   } catch (const std::exception& e) {
     std::cerr << "explore_bench: " << e.what() << "\n";
     return 2;
@@ -156,12 +169,12 @@ int main(int argc, char** argv) {
   if (!loop_stats.is_null()) j["loop_closure"] = loop_stats;
   j["odometry_error_scale"] = odo_scale;
   if (!json_path.empty()) {
-    std::ofstream f(json_path);
-    if (!f) {
-      std::cerr << "explore_bench: cannot write " << json_path << "\n";
+    try {
+      write_file_atomic(json_path, j.dump(2) + "\n");  // whole or not at all, checked
+    } catch (const std::exception& e) {
+      std::cerr << "explore_bench: " << e.what() << "\n";
       return 2;
     }
-    f << j.dump(2) << "\n";
   }
   if (quiet) {
     std::printf("%s %s time %.1f s coverage %.3f correlation %.3f (%.3f) home %.3f m collisions %d\n", name.c_str(),

@@ -21,8 +21,9 @@ ExploreTaps ExploreLogRecorder::taps() {
 
 void ExploreLogRecorder::save(const std::string& path) {
   std::stable_sort(events_.begin(), events_.end(), [](const Event& a, const Event& b) { return a.utime < b.utime; });
-  LogWriter w(path);
+  LogWriter w(path, LogWriteMode::kAtomic);
   for (const Event& e : events_) w.write_raw(*e.channel, e.utime, e.data.data(), static_cast<int>(e.data.size()));
+  w.close();  // renamed into place, every write checked
 }
 
 }  // namespace botlab

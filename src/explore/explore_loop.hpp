@@ -56,7 +56,7 @@ struct ExploreResult {
   double exploration_time_s = 0.0;   // simulated s from the first status message to COMPLETE (or the end)
   double sim_time_s = 0.0;
   double coverage = 0.0;             // of the reachable free truth cells (map_metrics.hpp)
-  double correlation = 0.0;          // map correlation against the truth (DESIGN.md 6: all cells known in both)
+  double correlation = 0.0;          // map correlation against the truth (docs/design.md 7: all cells known in both)
   // The same against the observable truth: the truth's free cells not reachable from the start (behind the
   // outer walls, inside thick walls) made unknown. One-cell walls get range noise pushed through them, which
   // the plain correlation scores against "free" cells the robot can never see (the shipped worlds' walls are

@@ -13,6 +13,7 @@
 #include <lcmtypes/occupancy_grid_t.hpp>
 #include <lcmtypes/pose_xyt_t.hpp>
 
+#include "common/atomic_file.hpp"
 #include "common/channels.hpp"
 #include "common/lcm_convert.hpp"
 #include "common/lcm_log.hpp"
@@ -98,8 +99,12 @@ int main(int argc, char** argv) {
     r.final_pose_error_m = distance(last_slam.pose, prev_true.pose);
   }
   if (!json_path.empty()) {
-    std::ofstream f(json_path);
-    f << result_to_json(r).dump(2) << "\n";
+    try {
+      write_file_atomic(json_path, result_to_json(r).dump(2) + "\n");  // whole or not at all, checked
+    } catch (const std::exception& e) {
+      std::cerr << "explore_score: " << e.what() << "\n";
+      return 2;
+    }
   }
   std::cout << result_to_text(log_path, r);
   return (require_complete && !r.completed) ? 1 : 0;

@@ -14,6 +14,7 @@
 
 #include "common/lcm_convert.hpp"
 #include "common/lcm_subscribe.hpp"
+#include "common/stream_clock.hpp"
 #include "common/time_utils.hpp"
 #include "mbot/clock_sync.hpp"
 
@@ -25,11 +26,50 @@ extern "C" void on_controller_signal(int) { g_stop = true; }
 
 int64_t local_utime() { return seconds_to_utime(monotonic_seconds()); }
 
+// Each stream's stamps are checked where they enter (common/stream_clock.hpp): an outlier neither
+// reaches the controller nor moves the clock estimate (one stamp from the far future would make every
+// real pose look stale, or a future pose look fresh forever); a restarted stream restarts the clock.
+struct StampFilter {
+  explicit StampFilter(const char* n) : name(n) {}
+  const char* name;
+  StreamClock clock;
+  int64_t outliers = 0;
+  // True when the message is to be used; *restarted when its stream just restarted.
+  bool accept(int64_t utime, int64_t local, bool* restarted) {
+    const StampVerdict v = clock.check(utime, local);
+    *restarted = v == StampVerdict::kRestart;
+    if (v != StampVerdict::kOutlier) return true;
+    if (outliers++ == 0)
+      std::fprintf(stderr, "motion_controller: a %s message stamped %lld is far from the stream's recent stamps: ignored "
+                           "(further ones are counted)\n", name, static_cast<long long>(utime));
+    return false;
+  }
+};
+
 struct Handler {
   MotionController* controller;
   ClockSync* clock;
   bool verbose;
   int paths = 0, poses = 0;
+  StampFilter pose_stamps{"pose"}, odometry_stamps{"odometry"}, timesync_stamps{"timesync"};
+  int restarts = 0;
+
+  // A stamp of any of the clock's streams; false for an outlier.
+  bool observe(StampFilter* f, int64_t utime) {
+    const int64_t local = local_utime();
+    bool restarted = false;
+    if (!f->accept(utime, local, &restarted)) return false;
+    if (restarted) {
+      // The sender's clock jumped: the estimate starts again from this message, the controller's pose too.
+      *clock = ClockSync();
+      controller->restart_clock();
+      ++restarts;
+      std::fprintf(stderr, "motion_controller: the %s stream restarted at utime %lld: following it\n", f->name,
+                   static_cast<long long>(utime));
+    }
+    clock->observe(utime, local);
+    return true;
+  }
 
   void path(const lcm::ReceiveBuffer*, const std::string&, const robot_path_t* m) {
     std::vector<Pose2D> path;
@@ -51,15 +91,15 @@ struct Handler {
   }
   void pose(const lcm::ReceiveBuffer*, const std::string&, const pose_xyt_t* m) {
     if (!std::isfinite(m->x) || !std::isfinite(m->y) || !std::isfinite(m->theta)) return;
-    clock->observe(m->utime, local_utime());
+    if (!observe(&pose_stamps, m->utime)) return;
     controller->set_pose(timed_pose_from_msg(*m));
     ++poses;
   }
   void odometry(const lcm::ReceiveBuffer*, const std::string&, const odometry_t* m) {
-    clock->observe(m->utime, local_utime());
+    observe(&odometry_stamps, m->utime);
   }
   void timesync(const lcm::ReceiveBuffer*, const std::string&, const timestamp_t* m) {
-    clock->observe(m->utime, local_utime());
+    observe(&timesync_stamps, m->utime);
   }
 };
 
@@ -92,9 +132,10 @@ int run_motion_controller(const MotionControllerRunOptions& opt) {
   }
   std::signal(SIGINT, on_controller_signal);
   std::signal(SIGTERM, on_controller_signal);
-  std::fprintf(stderr, "motion_controller: %s on %s, poses from %s, commands on %s at %.0f Hz\n",
-               opt.channels.controller_path.c_str(), opt.lcm_url.c_str(), pose_channel.c_str(),
-               opt.channels.motor_command.c_str(), opt.rate_hz);
+  if (!opt.quiet)
+    std::fprintf(stderr, "motion_controller: %s on %s, poses from %s, commands on %s at %.0f Hz\n",
+                 opt.channels.controller_path.c_str(), opt.lcm_url.c_str(), pose_channel.c_str(),
+                 opt.channels.motor_command.c_str(), opt.rate_hz);
 
   const double period = 1.0 / opt.rate_hz;
   const double start = monotonic_seconds();
@@ -130,7 +171,13 @@ int run_motion_controller(const MotionControllerRunOptions& opt) {
   }
   // Leave the robot stopped.
   for (int i = 0; i < 3; ++i) publish(0.0, 0.0, now_utime());
-  std::fprintf(stderr, "motion_controller: stopped (%d paths, %d poses received)\n", h.paths, h.poses);
+  if (!opt.quiet)
+    std::fprintf(stderr,
+                 "motion_controller: stopped (%d paths, %d poses received; stamp outliers ignored: %lld poses, %lld "
+                 "odometry, %lld timesync; %d stream restarts)\n",
+                 h.paths, h.poses, static_cast<long long>(h.pose_stamps.outliers),
+                 static_cast<long long>(h.odometry_stamps.outliers), static_cast<long long>(h.timesync_stamps.outliers),
+                 h.restarts);
   return 0;
 }
 

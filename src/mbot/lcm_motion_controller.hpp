@@ -22,6 +22,7 @@ struct MotionControllerRunOptions {
   ControllerClock clock = ControllerClock::kSync;
   double duration_s = 0.0;         // > 0: exit after this long (wall clock)
   bool verbose = false;            // print the mode when it changes
+  bool quiet = false;              // no start-up or final line on stderr
 };
 
 // Runs until SIGINT/SIGTERM (sending a stop command before exiting). Returns the exit code.

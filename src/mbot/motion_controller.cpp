@@ -21,6 +21,48 @@ double project(const Pose2D& p, const Pose2D& a, const Pose2D& b, double* t_out)
 
 }  // namespace
 
+ParamSchema controller_param_schema(ControllerParams* p) {
+  const ParamRange any_angle = between(-3.2, 3.2);
+  ParamSchema s;
+  s.add("max_v", &p->max_v, "forward speed limit, m/s", positive())
+      .add("max_w", &p->max_w, "turn rate limit, rad/s", positive())
+      .add("max_accel", &p->max_accel, "speed-up limit, m/s^2", positive())
+      .add("max_decel", &p->max_decel, "slow-down limit while following, m/s^2", positive())
+      .add("max_ang_accel", &p->max_ang_accel, "turn-rate change limit, rad/s^2", positive())
+      .add("stop_decel", &p->stop_decel, "braking with no path or a stale pose, m/s^2", positive())
+      .add("approach_decel", &p->approach_decel, "deceleration profile before the goal and held corners, m/s^2",
+           positive())
+      .add("corner_speed", &p->corner_speed, "speed through a held corner turned while moving, m/s", non_negative())
+      .add("min_v", &p->min_v, "creep speed for the last centimetres, m/s", non_negative())
+      .add("lookahead_min_m", &p->lookahead_min_m, "shortest pure-pursuit lookahead, m", positive())
+      .add("lookahead_time_s", &p->lookahead_time_s, "lookahead growth with speed, s", non_negative())
+      .add("lookahead_max_m", &p->lookahead_max_m, "longest lookahead, m", positive())
+      .add("sharp_corner_rad", &p->sharp_corner_rad, "a vertex turning more than this holds the carrot, rad",
+           between(0.0, 3.2))
+      .add("corner_pass_m", &p->corner_pass_m, "the carrot leaves a held corner within this, m", positive())
+      .add("turn_in_place_rad", &p->turn_in_place_rad, "heading error that starts a turn in place, rad",
+           between(0.0, 3.2))
+      .add("turn_resume_rad", &p->turn_resume_rad, "heading error that ends a turn in place, rad", between(0.0, 3.2))
+      .add("heading_gain", &p->heading_gain, "turn rate per heading error when turning in place, 1/s", positive())
+      .add("goal_tolerance_m", &p->goal_tolerance_m, "the goal is reached within this, m", positive())
+      .add("rearm_m", &p->rearm_m, "drift from a reached goal that re-engages, m", positive())
+      .add("final_heading_tolerance_rad", &p->final_heading_tolerance_rad,
+           "turn to the last pose's heading within this at the goal (<= 0: ignore it), rad", any_angle)
+      .add("pose_timeout_s", &p->pose_timeout_s, "stop when the pose is older than this (by its utime), s",
+           positive())
+      .add("max_prediction_s", &p->max_prediction_s, "carry the pose forward along the commands up to this, s",
+           non_negative())
+      .add("blocked_time_s", &p->blocked_time_s, "pushing without moving this long is a contact (<= 0: off), s")
+      .add("blocked_min_v", &p->blocked_min_v, "commanded speed that counts as pushing, m/s", non_negative())
+      .add("blocked_distance_m", &p->blocked_distance_m, "moving less than this while pushing is blocked, m",
+           non_negative())
+      .add("backoff_speed", &p->backoff_speed, "backing-off speed after a contact, m/s", positive())
+      .add("backoff_distance_m", &p->backoff_distance_m, "backing-off distance, m", non_negative())
+      .add("backoff_timeout_s", &p->backoff_timeout_s, "longest back-off, s", non_negative())
+      .add("max_dt_s", &p->max_dt_s, "longer gaps between control steps count as this, s", positive());
+  return s;
+}
+
 const char* to_string(ControllerMode m) {
   switch (m) {
     case ControllerMode::kIdle: return "idle";
@@ -71,6 +113,14 @@ void MotionController::set_pose(const TimedPose& pose) {
   if (has_pose_ && p.utime < pose_.utime) return;  // an older estimate arriving late changes nothing
   pose_ = p;
   has_pose_ = true;
+}
+
+void MotionController::restart_clock() {
+  has_pose_ = false;
+  history_.clear();
+  last_step_utime_ = -1;
+  watching_ = false;
+  backing_ = false;  // its start time is on the old clock
 }
 
 double MotionController::corner_turn(std::size_t i) const {

@@ -12,6 +12,7 @@
 #include <limits>
 #include <vector>
 
+#include "common/param_schema.hpp"
 #include "common/pose.hpp"
 
 namespace botlab {
@@ -66,6 +67,8 @@ struct ControllerParams {
   // keeps the command at rest); longer gaps between steps count as max_dt_s.
   double max_dt_s = 0.2;
 };
+// Every field by name with its doc and valid range (motion_controller's configuration file: config_file.hpp).
+ParamSchema controller_param_schema(ControllerParams* p);
 
 enum class ControllerMode : uint8_t {
   kIdle,        // no path
@@ -98,6 +101,10 @@ class MotionController {
   void set_pose(const TimedPose& pose);
   // One control step at time now_utime (the caller's clock, the same clock as the poses').
   ControllerOutput step(int64_t now_utime);
+  // The poses' clock restarted elsewhere in time (a restarted simulator, a rebooted robot;
+  // common/stream_clock.hpp): the pose and the command history on the old clock are forgotten, so the
+  // first pose on the new clock is taken (not ignored as older) and nothing is carried across.
+  void restart_clock();
 
   bool has_path() const { return !path_.empty(); }
   int backoffs() const { return backoffs_; }  // contacts detected (back-offs started) so far

@@ -3,6 +3,7 @@
 #include <signal.h>
 
 #include <chrono>
+#include <fstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -52,7 +53,7 @@ void pump(lcm::LCM& lcm, double seconds, F&& each) {
 }
 
 TEST(MotionControllerLive, DrivesOnAPathStopsOnStalePosesAndOnSigterm) {
-  const std::string exe = std::string(BOTLAB_BINARY_DIR) + "/bin/motion_controller";
+  const std::string exe = botlab_test::bin_path("motion_controller");
   lcm::LCM lcm(kUrl);
   ASSERT_TRUE(lcm.good());
   Sink sink;
@@ -62,11 +63,16 @@ TEST(MotionControllerLive, DrivesOnAPathStopsOnStalePosesAndOnSigterm) {
       +[](const lcm::ReceiveBuffer* b, const std::string& c, const mbot_motor_command_t* m, Sink* s) { s->on(b, c, m); },
       &sink);
   const std::string log = ::testing::TempDir() + "/motion_controller_live.log";
-  botlab_test::ChildProcess controller({exe, "--lcm-url", kUrl, "--rate-hz", "40", "--pose-timeout", "0.3",
+  const std::string config = ::testing::TempDir() + "/motion_controller_live.yaml";
+  {
+    std::ofstream f(config);
+    f << "pose_timeout_s: 0.3\n";
+  }
+  botlab_test::ChildProcess controller({exe, "--lcm-url", kUrl, "--rate-hz", "40", "--config", config,
                                         "--pose-channel", "TRUE_POSE", "--duration", "20"},
                                        {}, log);
   ASSERT_TRUE(controller.started());
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // let it subscribe
+  ASSERT_TRUE(botlab_test::wait_for_output(controller, log, "commands on")) << "motion_controller never subscribed";
 
   robot_path_t path;
   path.utime = utime_now();

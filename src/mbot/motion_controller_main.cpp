@@ -2,7 +2,10 @@
 // channel) and publishes MBOT_MOTOR_COMMAND at a fixed rate. See motion_controller.hpp for the control law.
 #include <CLI/CLI.hpp>
 
+#include <iostream>
+
 #include "common/channels.hpp"
+#include "common/config_file.hpp"
 #include "common/lcm_url.hpp"
 #include "mbot/lcm_motion_controller.hpp"
 
@@ -23,31 +26,25 @@ int main(int argc, char** argv) {
                  "across machines and with the simulator's time); wall = this machine's wall clock")
       ->capture_default_str()
       ->check(CLI::IsMember({"sync", "wall"}));
-  app.add_option("--duration", opt.duration_s, "exit after this many seconds (0 = run until SIGINT/SIGTERM)");
+  app.add_option("--duration", opt.duration_s, "exit after this many seconds (0 = run until SIGINT/SIGTERM)")
+      ->capture_default_str();
   app.add_flag("--verbose,-v", opt.verbose, "print mode changes");
+  app.add_flag("-q,--quiet", opt.quiet, "no start-up or final line on stderr");
   ControllerParams& p = opt.params;
-  const auto g = "Control law";
-  app.add_option("--max-v", p.max_v, "m/s")->capture_default_str()->group(g)->check(CLI::PositiveNumber);
-  app.add_option("--max-w", p.max_w, "rad/s")->capture_default_str()->group(g)->check(CLI::PositiveNumber);
-  app.add_option("--max-accel", p.max_accel, "m/s^2")->capture_default_str()->group(g)->check(CLI::PositiveNumber);
-  app.add_option("--max-decel", p.max_decel, "m/s^2")->capture_default_str()->group(g)->check(CLI::PositiveNumber);
-  app.add_option("--max-ang-accel", p.max_ang_accel, "rad/s^2")->capture_default_str()->group(g)->check(CLI::PositiveNumber);
-  app.add_option("--lookahead", p.lookahead_min_m, "minimum lookahead, m")->capture_default_str()->group(g)->check(CLI::PositiveNumber);
-  app.add_option("--goal-tolerance", p.goal_tolerance_m, "m")->capture_default_str()->group(g)->check(CLI::PositiveNumber);
-  app.add_option("--heading-tolerance", p.final_heading_tolerance_rad,
-                 "turn to the last pose's heading within this (rad); <= 0: ignore the heading")->capture_default_str()->group(g);
-  app.add_option("--turn-in-place", p.turn_in_place_rad, "heading error (rad) above which the robot turns in place")
-      ->capture_default_str()->group(g)->check(CLI::PositiveNumber);
-  app.add_option("--pose-timeout", p.pose_timeout_s, "stop when the pose is older than this (s, by its utime)")
-      ->capture_default_str()->group(g)->check(CLI::PositiveNumber);
-  app.add_option("--max-prediction", p.max_prediction_s, "carry the pose forward along the sent commands up to this (s)")
-      ->capture_default_str()->group(g)->check(CLI::NonNegativeNumber);
+  ParamSchema schema = controller_param_schema(&p);  // the control law's knobs: --config FILE (YAML)
+  ConfigFlags config;
+  config.add_to(app);
   double pose_offset = -1.0;
   app.add_option("--pose-time-offset", pose_offset,
                  "a pose holds for its utime plus this (s); default: 0.2 on the SLAM pose channel (SLAM_POSE "
-                 "carries its scan's start time but estimates the scan's end), 0 on any other --pose-channel")
-      ->group(g);
+                 "carries its scan's start time but estimates the scan's end), 0 on any other --pose-channel");
   CLI11_PARSE(app, argc, argv);
+  try {
+    if (config.apply(schema, "motion_controller")) return 0;
+  } catch (const ConfigError& e) {
+    std::cerr << "motion_controller: " << e.what() << "\n";
+    return 2;
+  }
   const bool slam = opt.pose_channel.empty() || opt.pose_channel == opt.channels.slam_pose;
   p.pose_time_offset_s = pose_offset >= 0.0 ? pose_offset : (slam ? 0.2 : 0.0);
   opt.lcm_url = resolve_lcm_url(url);

@@ -27,6 +27,23 @@ std::string format_cell(CellIndex c) {
 
 }  // namespace
 
+ParamSchema astar_param_schema(AStarParams* p) {
+  ParamSchema s;
+  s.add("robot_radius_m", &p->robot_radius_m, "cells at most this far from an obstacle are never entered, m",
+        non_negative())
+      .add("obstacle_cost_distance_m", &p->obstacle_cost_distance_m, "obstacles nearer than this cost extra, m",
+           non_negative())
+      .add("obstacle_cost_weight", &p->obstacle_cost_weight,
+           "extra cost at the robot radius, as a share of the step length (0: off)", non_negative())
+      .add("obstacle_cost_exponent", &p->obstacle_cost_exponent, "shape of the extra cost", positive())
+      .add("unknown_is_blocked", &p->unknown_is_blocked, "unknown cells are obstacles")
+      .add("occupied_threshold", &p->occupied_threshold, "a cell is occupied above this log-odds", between(-128, 127))
+      .add("recover_start", &p->recover_start, "plan from the nearest safe cell when the start is in a margin")
+      .add("start_recovery_radius_m", &p->start_recovery_radius_m, "how far to look for that safe cell, m",
+           non_negative());
+  return s;
+}
+
 const char* to_string(PlanStatus s) {
   switch (s) {
     case PlanStatus::kFound: return "found";

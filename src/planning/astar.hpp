@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "common/grid_geometry.hpp"
+#include "common/param_schema.hpp"
 #include "planning/obstacle_distance_grid.hpp"
 #include "slam/occupancy_grid.hpp"
 
@@ -43,6 +44,8 @@ struct AStarParams {
   bool recover_start = false;
   double start_recovery_radius_m = 0.3;
 };
+// Every field by name with its doc and valid range (the planner's configuration file).
+ParamSchema astar_param_schema(AStarParams* p);
 
 enum class PlanStatus {
   kFound,

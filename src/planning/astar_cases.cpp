@@ -3,10 +3,13 @@
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <new>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+
+#include "common/text_input.hpp"
 
 namespace botlab {
 
@@ -89,11 +92,15 @@ PosesFile parse_poses(const std::string& text, const std::string& name) {
 }
 
 PosesFile read_poses_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw PosesFileError(path + ": cannot open the poses file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parse_poses(ss.str(), path);
+  TextLimits limits;  // a poses file is a few pairs a line
+  limits.max_total_bytes = int64_t{64} << 20;
+  try {
+    return parse_poses(read_text_file(path, limits), path);
+  } catch (const TextInputError& e) {  // its message names the file (and line)
+    throw PosesFileError(e.what());
+  } catch (const std::bad_alloc&) {
+    throw PosesFileError(path + ": out of memory reading it");
+  }
 }
 
 std::vector<AStarCaseFiles> find_cases(const std::string& dir) {

@@ -16,12 +16,17 @@ constexpr int kDy8[8] = {0, 0, 1, -1, 1, -1, 1, -1};
 using QueueItem = std::pair<float, uint32_t>;  // (cost, flat index)
 using MinQueue = std::priority_queue<QueueItem, std::vector<QueueItem>, std::greater<QueueItem>>;
 
-bool is_frontier_cell(const std::vector<CellClass>& cls, const GridGeometry& g, int x, int y, int nbrs) {
+bool is_frontier_cell(const std::vector<CellClass>& cls, const GridGeometry& g, int x, int y, int nbrs,
+                      bool outside_is_unknown) {
   if (cls[g.index(x, y)] != CellClass::kFree) return false;
   for (int k = 0; k < nbrs; ++k) {
     const int nx = x + kDx8[k], ny = y + kDy8[k];
-    // Outside the grid is not unknown: the map cannot grow there, so it is no frontier.
-    if (g.contains(nx, ny) && cls[g.index(nx, ny)] == CellClass::kUnknown) return true;
+    // Outside the grid (FrontierParams::outside_is_unknown).
+    if (!g.contains(nx, ny)) {
+      if (outside_is_unknown) return true;
+      continue;
+    }
+    if (cls[g.index(nx, ny)] == CellClass::kUnknown) return true;
   }
   return false;
 }
@@ -32,7 +37,7 @@ std::vector<std::size_t> frontier_cells(const std::vector<CellClass>& cls, const
   std::vector<std::size_t> out;
   for (int y = 0; y < g.height; ++y)
     for (int x = 0; x < g.width; ++x)
-      if (is_frontier_cell(cls, g, x, y, nbrs)) out.push_back(g.index(x, y));
+      if (is_frontier_cell(cls, g, x, y, nbrs, p.outside_is_unknown)) out.push_back(g.index(x, y));
   return out;
 }
 
@@ -70,15 +75,19 @@ std::vector<int32_t> label_unknown_regions(const std::vector<CellClass>& cls, co
 }
 
 // Total size of the distinct unknown regions 4-adjacent to (or, with 8 neighbours, around) the group.
+// The outside of the grid is one unbounded unknown region (it is never a hole).
 int bordering_unknown_cells(const std::vector<std::size_t>& group, const GridGeometry& g,
-                            const std::vector<int32_t>& label, const std::vector<int>& sizes) {
+                            const std::vector<int32_t>& label, const std::vector<int>& sizes, bool outside_is_unknown) {
   std::vector<int32_t> seen;  // a frontier borders very few regions: a linear set is enough
   int total = 0;
   for (std::size_t i : group) {
     const CellIndex c = g.cell_of_index(i);
     for (int k = 0; k < 8; ++k) {
       const int nx = c.x + kDx8[k], ny = c.y + kDy8[k];
-      if (!g.contains(nx, ny)) continue;
+      if (!g.contains(nx, ny)) {
+        if (outside_is_unknown) return std::numeric_limits<int>::max();
+        continue;
+      }
       const int32_t l = label[g.index(nx, ny)];
       if (l < 0 || std::find(seen.begin(), seen.end(), l) != seen.end()) continue;
       seen.push_back(l);
@@ -299,7 +308,7 @@ FrontierSet find_frontiers(const OccupancyGrid& map, const DistanceField& dist, 
     }
     Frontier f;
     if (p.min_unknown_region_cells > 0) {
-      f.unknown_cells = bordering_unknown_cells(group, g, region_label, region_sizes);
+      f.unknown_cells = bordering_unknown_cells(group, g, region_label, region_sizes, p.outside_is_unknown);
       if (f.unknown_cells < p.min_unknown_region_cells) {
         ++out.dropped_holes;
         continue;

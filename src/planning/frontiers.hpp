@@ -1,8 +1,9 @@
 #pragma once
 // Frontiers of an occupancy grid (Yamauchi 1997, "A frontier-based approach for autonomous exploration";
 // the same definitions as explore_lite's frontier_search): a frontier cell is a known-free cell next to
-// an unknown cell; frontier cells are grouped into connected frontiers; each frontier gets a safe goal
-// cell near it that the robot can reach, and the cost of the path to it. A pure function of the map,
+// an unknown cell (by default cells outside the grid are unknown: outside_is_unknown); frontier cells
+// are grouped into connected frontiers; each frontier gets a safe goal cell near it that the robot can
+// reach, and the cost of the path to it. A pure function of the map,
 // the obstacle distances and the robot's pose.
 #include <cstdint>
 #include <limits>
@@ -22,6 +23,10 @@ struct FrontierParams {
   int occupied_above = 0;
   // A free cell is a frontier cell when one of its 4 (or, with false, 8) neighbours is unknown.
   bool four_neighbour_frontier = true;
+  // Cells outside the grid count as unknown (an unbounded unknown region): a growing map extends there,
+  // and free space reaching a fixed map's edge means the world goes on past it, so exploration must not
+  // call such a map complete. False: the grid's edge closes the world (the definitions on small grids).
+  bool outside_is_unknown = true;
   // Frontier groups with fewer cells are dropped (5 cells = 0.25 m at 5 cm: narrower than the robot).
   int min_frontier_cells = 5;
   // Groups that border only unknown areas smaller than this many cells (holes the scans missed inside
@@ -74,7 +79,7 @@ struct Frontier {
   CellIndex middle;                 // the frontier cell nearest the centroid: the frontier's position
   double middle_x = 0.0, middle_y = 0.0;      // its centre, world metres
   double length_m = 0.0;            // cells * meters_per_cell: the expected gain
-  int unknown_cells = 0;            // size of the unknown area(s) it borders
+  int unknown_cells = 0;            // size of the unknown area(s) it borders (INT_MAX: the outside)
   bool has_goal = false;            // a safe, reachable goal cell was found near it
   CellIndex goal_cell;
   double goal_x = 0.0, goal_y = 0.0;  // the goal cell's centre

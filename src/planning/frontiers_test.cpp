@@ -13,10 +13,12 @@ namespace {
 
 using test::grid_from_rows;
 
+// The definitions on small grids drawn without walls at their edges: the edge closes the world.
 FrontierParams loose() {
   FrontierParams p;
   p.min_frontier_cells = 1;
   p.min_unknown_region_cells = 0;
+  p.outside_is_unknown = false;
   return p;
 }
 
@@ -51,9 +53,12 @@ TEST(Frontiers, EightNeighbourDefinitionAddsDiagonalContacts) {
   EXPECT_EQ(find_frontier_cells(map, p).size(), 3u);  // + (2,1) diagonal
 }
 
-TEST(Frontiers, OutsideTheGridIsNotUnknown) {
+TEST(Frontiers, OutsideTheGridIsUnknownUnlessTheEdgeClosesTheWorld) {
   const OccupancyGrid map = grid_from_rows({"....", "....", "...."});
   EXPECT_TRUE(find_frontier_cells(map, loose()).empty());
+  FrontierParams p = loose();
+  p.outside_is_unknown = true;
+  EXPECT_EQ(find_frontier_cells(map, p).size(), 10u);  // every cell on the border
 }
 
 TEST(Frontiers, GroupsAreEightConnectedComponents) {
@@ -92,6 +97,7 @@ TEST(Frontiers, SmallGroupsAndHolesAreDropped) {
   FrontierParams p;
   p.min_frontier_cells = 5;
   p.min_unknown_region_cells = 12;
+  p.outside_is_unknown = false;
   const FrontierSet fs = find_frontiers(map, Pose2D{0.3, 0.3, 0}, p);
   ASSERT_EQ(fs.frontiers.size(), 1u);
   EXPECT_EQ(fs.frontiers[0].cells.size(), 10u);  // x = 13, rows 2..11

@@ -14,6 +14,7 @@
 
 #include "common/lcm_convert.hpp"
 #include "common/lcm_subscribe.hpp"
+#include "common/stream_clock.hpp"
 #include "common/time_utils.hpp"
 #include "planning/exploration_status_msg.hpp"
 #include "planning/path_msg.hpp"
@@ -39,6 +40,22 @@ struct ExploreHandler {
   int64_t last_map_fed_utime = 0; // when the state machine last got a map (message clock)
   double last_publish_wall = -1e9;
   ExplorationState last_state = ExplorationState::kInitializing;
+  // SLAM_MAP / SLAM_POSE stamps (common/stream_clock.hpp): the state machine runs on the message clock, so
+  // one stamp from the far future taken as its newest time would stall every timer it keeps.
+  ChannelClocks clocks;
+
+  bool stamp_ok(const std::string& channel, int64_t utime, const char* what) {
+    const StampVerdict v = clocks.check(channel, utime, utime_now());
+    if (v == StampVerdict::kRestart) {
+      last_msg_utime = utime;  // the message clock restarted: follow it
+      last_map_fed_utime = utime;
+    }
+    if (v != StampVerdict::kOutlier) return true;
+    if (clocks.clock(channel)->outliers() == 1 && !opt->quiet)
+      std::cerr << "motion_planner: ignoring a " << what << " on " << channel << " stamped " << utime
+                << ", far from the stream's recent stamps (further ones are ignored silently)\n";
+    return false;
+  }
 
   void publish_status(const ExplorationStatus& s) {
     const exploration_status_t msg = exploration_status_to_msg(s, opt->team_number);
@@ -60,6 +77,7 @@ struct ExploreHandler {
     last_state = step.status.state;
   }
   void on_map(const occupancy_grid_t& m) {
+    if (!stamp_ok(opt->channels.slam_map, m.utime, "map")) return;
     std::string error;
     if (!grid_from_msg(m, &grid, &error)) {
       std::cerr << "motion_planner: ignoring a bad map on " << opt->channels.slam_map << ": " << error << "\n";
@@ -76,6 +94,7 @@ struct ExploreHandler {
       std::cerr << "motion_planner: ignoring a non-finite pose on " << opt->channels.slam_pose << "\n";
       return;
     }
+    if (!stamp_ok(opt->channels.slam_pose, m.utime, "pose")) return;
     pose = p.pose;
     has_pose = true;
     last_msg_utime = std::max(last_msg_utime, p.utime);

@@ -12,6 +12,7 @@
 
 #include "common/lcm_convert.hpp"
 #include "common/lcm_subscribe.hpp"
+#include "common/stream_clock.hpp"
 #include "common/time_utils.hpp"
 #include "planning/path_msg.hpp"
 #include "slam/occupancy_grid_msg.hpp"
@@ -29,6 +30,18 @@ struct Handler {
   MotionPlanner* planner;
   OccupancyGrid grid;
   int published = 0;
+  // SLAM_MAP and SLAM_POSE stamps (common/stream_clock.hpp): a message stamped far from its stream's recent
+  // ones is not planned on (a pose from the far future at the goal would end the plan, one elsewhere would
+  // start the path there).
+  ChannelClocks clocks;
+
+  bool stamp_ok(const std::string& channel, int64_t utime, const char* what) {
+    if (clocks.check(channel, utime, utime_now()) != StampVerdict::kOutlier) return true;
+    if (clocks.clock(channel)->outliers() == 1 && !opt->quiet)
+      std::cerr << "motion_planner: ignoring a " << what << " on " << channel << " stamped " << utime
+                << ", far from the stream's recent stamps (further ones are ignored silently)\n";
+    return false;
+  }
 
   void publish(const std::optional<PlannedPath>& p) {
     if (!p) return;
@@ -48,6 +61,7 @@ struct Handler {
     }
   }
   void map(const lcm::ReceiveBuffer*, const std::string& channel, const occupancy_grid_t* m) {
+    if (!stamp_ok(channel, m->utime, "map")) return;
     std::string error;
     if (!grid_from_msg(*m, &grid, &error)) {
       std::cerr << "motion_planner: ignoring a bad map on " << channel << ": " << error << "\n";
@@ -61,6 +75,7 @@ struct Handler {
       std::cerr << "motion_planner: ignoring a non-finite pose on " << channel << "\n";
       return;
     }
+    if (!stamp_ok(channel, m->utime, "pose")) return;
     publish(planner->on_pose(p.pose));
   }
   void goal(const lcm::ReceiveBuffer*, const std::string& channel, const pose_xyt_t* m) {
@@ -85,7 +100,7 @@ int run_motion_planner_live(const std::string& lcm_url, const MotionPlannerRunOp
     return 1;
   }
   MotionPlanner planner(params);
-  Handler h{&lcm, &opt, &planner, {}, 0};
+  Handler h{&lcm, &opt, &planner, {}, 0, ChannelClocks()};
   if (opt.goal) planner.set_goal(*opt.goal);
   const ChannelNames& ch = opt.channels;
   // CheckedSubscriber: a message that does not decode is skipped, not thrown out of handle().

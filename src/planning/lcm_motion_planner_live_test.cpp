@@ -41,7 +41,7 @@ OccupancyGrid room() {
 
 // Publishes the map, the pose and (when send_goal) the goal every 100 ms until a path arrives.
 std::vector<robot_path_t> drive(int port, bool send_goal, const std::vector<std::string>& extra_args) {
-  const std::string exe = std::string(BOTLAB_BINARY_DIR) + "/bin/motion_planner";
+  const std::string exe = botlab_test::bin_path("motion_planner");
   std::vector<std::string> args{exe, "--lcm-url", url_for(port), "--once", "--timeout", "20", "-q"};
   args.insert(args.end(), extra_args.begin(), extra_args.end());
   lcm::LCM lcm(url_for(port));

@@ -20,6 +20,17 @@ Pose2D project_on_segment(const Pose2D& a, const Pose2D& b, const Pose2D& p, dou
 
 }  // namespace
 
+ParamSchema motion_planner_param_schema(MotionPlannerParams* p) {
+  ParamSchema s;
+  s.add_all("astar", astar_param_schema(&p->astar));
+  s.add("prune_clearance_m", &p->prune_clearance_m,
+        "pruned straight segments keep more than this from obstacles (negative: the robot radius), m")
+      .add("replan_on_map_change", &p->replan_on_map_change, "plan again when a new map arrives")
+      .add("goal_tolerance_m", &p->goal_tolerance_m, "within this of the goal it is done: no more replanning, m",
+           non_negative());
+  return s;
+}
+
 const char* to_string(PlanReason r) {
   switch (r) {
     case PlanReason::kNewGoal: return "new_goal";

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "common/param_schema.hpp"
 #include "common/pose.hpp"
 #include "planning/astar.hpp"
 #include "planning/path_pruning.hpp"
@@ -36,6 +37,9 @@ struct MotionPlannerParams {
     return p;
   }
 };
+
+// Every field by name ("astar.*" for the search), with its doc and valid range.
+ParamSchema motion_planner_param_schema(MotionPlannerParams* p);
 
 enum class PlanReason { kNewGoal, kMapChanged, kRetry };
 const char* to_string(PlanReason r);

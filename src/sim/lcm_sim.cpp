@@ -80,7 +80,8 @@ ScriptedResult run_scripted(const World& world, const Route& route, const SimPar
   ScriptedResult res;
   MbotSim sim(world, params);
   RouteDriver driver(route);
-  LogWriter log(opt.out_path);
+  // Renamed into place by close(): a run that throws leaves no half log under the output's name.
+  LogWriter log(opt.out_path, LogWriteMode::kAtomic);
   const int64_t control_us = std::max<int64_t>(1, std::llround(1e6 / opt.control_rate_hz));
   const int64_t tail_us = std::llround(opt.tail_s * 1e6);
   const int64_t max_us = std::llround(opt.max_sim_s * 1e6);
@@ -143,6 +144,7 @@ ScriptedResult run_scripted(const World& world, const Route& route, const SimPar
   res.collisions = sim.collision_count();
   res.distance_m = sim.distance_driven();
   res.final_true = {sim.utime(), sim.true_pose()};
+  log.close();
   return res;
 }
 

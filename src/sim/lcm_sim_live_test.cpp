@@ -1,8 +1,5 @@
 // Live mode on LCM (own port 7700, ttl=0): mbot_sim publishes every sensor channel on simulated time
 // and follows MBOT_MOTOR_COMMAND.
-#include <spawn.h>
-#include <sys/wait.h>
-
 #include <chrono>
 #include <fstream>
 #include <map>
@@ -17,9 +14,9 @@
 #include <lcmtypes/timestamp_t.hpp>
 
 #include "common/lcm_subscribe.hpp"
+#include "test_process.hpp"
 #include <lcmtypes/pose_xyt_t.hpp>
 
-extern char** environ;
 
 namespace {
 
@@ -35,7 +32,7 @@ struct Recorder {
 }  // namespace
 
 TEST(LiveMode, PublishesSensorsAndFollowsCommands) {
-  const std::string exe = std::string(BOTLAB_BINARY_DIR) + "/bin/mbot_sim";
+  const std::string exe = botlab_test::bin_path("mbot_sim");
   const std::string world = std::string(BOTLAB_BINARY_DIR) + "/sim_live_test.world";
   if (!std::ifstream(exe)) GTEST_SKIP() << "mbot_sim not built";
   std::ofstream(world) << "loop -2 -2 2 -2 2 2 -2 2\n";
@@ -61,16 +58,12 @@ TEST(LiveMode, PublishesSensorsAndFollowsCommands) {
 
   std::vector<std::string> args = {exe, "--world", world, "--speed", "4", "--duration", "6", "--seed", "3",
                                    "--lcm-url", kUrl, "--quiet"};
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  pid_t pid = 0;
-  ASSERT_EQ(posix_spawn(&pid, exe.c_str(), nullptr, nullptr, argv.data(), environ), 0);
+  botlab_test::ChildProcess sim(args);
+  ASSERT_TRUE(sim.started());
 
   const auto start = std::chrono::steady_clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
-  int status = 0;
-  bool exited = false;
+  int status = -1;
   while (elapsed() < 10.0) {
     mbot_motor_command_t cmd;
     cmd.utime = 0;
@@ -78,19 +71,15 @@ TEST(LiveMode, PublishesSensorsAndFollowsCommands) {
     cmd.angular_v = 0.0f;
     lcm.publish("MBOT_MOTOR_COMMAND", &cmd);
     lcm.handleTimeout(20);
-    if (waitpid(pid, &status, WNOHANG) == pid) {
-      exited = true;
-      break;
-    }
+    status = sim.wait_for(std::chrono::milliseconds(0));
+    if (status >= 0) break;
   }
-  if (!exited) {
-    kill(pid, SIGTERM);
-    waitpid(pid, &status, 0);
-  }
+  const bool exited = status >= 0;
+  if (!exited) sim.stop();
   while (lcm.handleTimeout(50) > 0) {
   }
   EXPECT_TRUE(exited) << "mbot_sim did not stop after --duration";
-  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+  EXPECT_EQ(status, 0);
   // 6 simulated seconds: ~30 scans, ~300 odometry, ~600 true poses (UDP on loopback: allow a few losses).
   EXPECT_GE(rec.counts["LIDAR"], 25);
   EXPECT_GE(rec.counts["ODOMETRY"], 250);

@@ -19,6 +19,7 @@
 #include "common/lcm_convert.hpp"
 #include "common/lcm_log.hpp"
 #include "sim/world_file.hpp"
+#include "test_process.hpp"
 
 using namespace botlab;
 
@@ -46,10 +47,9 @@ ScriptedResult script(const std::string& route, uint32_t seed, const std::string
 
 // Runs a command, returns its exit status and puts its stderr in *err.
 int run(const std::string& cmd, std::string* err) {
-  const std::string errfile = tmp("stderr.txt");
-  const int rc = std::system((cmd + " >/dev/null 2>" + errfile).c_str());
-  *err = slurp(errfile);
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+  const botlab_test::CommandResult r = botlab_test::run_command(cmd + " 2>&1 >/dev/null", false);
+  *err = r.output;
+  return r.status;
 }
 
 }  // namespace
@@ -101,7 +101,7 @@ TEST(ScriptedMode, RouteIntoAWallFailsNamingTheLine) {
 }
 
 TEST(ScriptedMode, ExecutableReportsBadInputs) {
-  const std::string exe = std::string(BOTLAB_BINARY_DIR) + "/bin/mbot_sim";
+  const std::string exe = botlab_test::bin_path("mbot_sim");
   if (!std::ifstream(exe)) GTEST_SKIP() << "mbot_sim not built";
   const std::string world = tmp("bad.world"), route = tmp("bad.route"), good_world = tmp("good.world");
   std::ofstream(world) << "wall 0 0 1 1\nbox 1 2\n";

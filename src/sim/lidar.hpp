@@ -6,7 +6,7 @@
 // range (Probabilistic Robotics 6.3, the p_hit term of the beam model), a beam fails to return with a
 // small probability (p_max / p_rand), and anything beyond max_range or under min_range is no return (0).
 // The scan's utime is the time of its last beam (the scan's end), which is also the utime of the
-// pose estimated from it (DESIGN.md section 3).
+// pose estimated from it (docs/design.md section 3).
 #include <cstdint>
 #include <random>
 #include <vector>

@@ -5,10 +5,13 @@
 // FILE is a world file (data/worlds/README.md) or a .map whose occupied cells are walls.
 #include <cmath>
 #include <cstdio>
+#include <string_view>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "common/atomic_file.hpp"
 #include "common/channels.hpp"
 #include "common/lcm_url.hpp"
 #include "common/time_utils.hpp"
@@ -48,7 +51,7 @@ int main(int argc, char** argv) {
                  "scale the systematic odometry error (true minus assumed wheel radii and wheelbase)")->capture_default_str()->check(CLI::Range(0.0, 100.0));
   app.add_option("--start-x", sim.start_pose.x, "true start x (m)")->capture_default_str();
   app.add_option("--start-y", sim.start_pose.y, "true start y (m)")->capture_default_str();
-  app.add_flag("--quiet", quiet, "print only errors");
+  app.add_flag("-q,--quiet", quiet, "print only errors");
   add_lcm_url_flag(app, lcm_url);
   add_channel_flags(app, channels);
   CLI11_PARSE(app, argc, argv);
@@ -63,9 +66,14 @@ int main(int argc, char** argv) {
       return 2;
     }
     if (!map_out.empty()) save_map(map_out, world.ground_truth());
-    if (!png_out.empty() && !cv::imwrite(png_out, map_to_gray(world.ground_truth()))) {
-      std::fprintf(stderr, "mbot_sim: cannot write %s\n", png_out.c_str());
-      return 1;
+    if (!png_out.empty()) {
+      // Encoded in memory and written atomically, every write checked (imwrite reports no full disk).
+      std::vector<uint8_t> png;
+      if (!cv::imencode(".png", map_to_gray(world.ground_truth()), png)) {
+        std::fprintf(stderr, "mbot_sim: %s: cannot encode the PNG\n", png_out.c_str());
+        return 1;
+      }
+      write_file_atomic(png_out, std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
     }
     if (!route_path.empty()) {
       if (out_path.empty()) {

@@ -2,8 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <new>
 #include <fstream>
 #include <sstream>
+
+#include "common/text_input.hpp"
 
 namespace botlab {
 namespace {
@@ -150,11 +153,15 @@ double stopping_speed(double remaining, double decel) { return std::sqrt(2.0 * d
 Route parse_route(const std::string& text, const std::string& name) { return RouteParser(name).parse(text); }
 
 Route load_route(const std::string& path) {
-  std::ifstream f(path);
-  if (!f) throw RouteError(path + ": cannot open route file");
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return parse_route(ss.str(), path);
+  TextLimits limits;  // a route is a list of steps
+  limits.max_total_bytes = int64_t{64} << 20;
+  try {
+    return parse_route(read_text_file(path, limits), path);
+  } catch (const TextInputError& e) {  // its message names the file (and line)
+    throw RouteError(e.what());
+  } catch (const std::bad_alloc&) {
+    throw RouteError(path + ": out of memory reading it");
+  }
 }
 
 RouteDriver::RouteDriver(Route route, const DriverParams& params) : route_(std::move(route)), p_(params) {}

@@ -2,11 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <new>
 #include <fstream>
 #include <memory>
 #include <sstream>
 #include <vector>
 
+#include "common/text_input.hpp"
 #include "slam/map_file.hpp"
 
 namespace botlab {
@@ -267,11 +269,15 @@ class Parser {
 World parse_world_file(const std::string& text, const std::string& name) { return Parser(name).parse(text); }
 
 World load_world_file(const std::string& path) {
-  std::ifstream f(path);
-  if (!f) throw WorldFileError(path + ": cannot open world file");
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return parse_world_file(ss.str(), path);
+  TextLimits limits;  // a world file is a list of shapes
+  limits.max_total_bytes = int64_t{64} << 20;
+  try {
+    return parse_world_file(read_text_file(path, limits), path);
+  } catch (const TextInputError& e) {  // its message names the file (and line)
+    throw WorldFileError(e.what());
+  } catch (const std::bad_alloc&) {
+    throw WorldFileError(path + ": out of memory reading it");
+  }
 }
 
 }  // namespace botlab

@@ -11,7 +11,7 @@
 //    loop_search_radius_m of it (by the current estimate) with a wide window, and a match scoring at
 //    least loop_min_score becomes a Huber-weighted edge; the graph is optimised after every
 //    `optimize_every_closures` closures and at the end.
-// The first scan is the origin (0, 0, 0) (DESIGN.md section 3). A scan that makes no node gets the pose of the last node composed with the odometry since it.
+// The first scan is the origin (0, 0, 0) (docs/design.md section 3). A scan that makes no node gets the pose of the last node composed with the odometry since it.
 // The final map is rebuilt from the optimised poses by the shared mapper (slam/mapping.hpp).
 // Plain library: feed scans with odometry, read poses and the map.
 #include <cstdint>

@@ -15,6 +15,7 @@
 #include <lcmtypes/lidar_t.hpp>
 #include <lcmtypes/pose_xyt_t.hpp>
 
+#include "common/atomic_file.hpp"
 #include "common/angles.hpp"
 #include "common/channels.hpp"
 #include "common/lcm_convert.hpp"
@@ -130,8 +131,10 @@ int main(int argc, char** argv) {
                         {"ms_per_scan", st.scans > 0 ? 1e3 * slam_s / st.scans : 0.0},
                         {"cpu_real_time_factor", slam_cpu_s > 0 ? log_s / slam_cpu_s : 0.0},
                         {"cpu_ms_per_scan", st.scans > 0 ? 1e3 * slam_cpu_s / st.scans : 0.0}};
-    std::ofstream(out_dir + "/stats.json") << j.dump(2) << "\n";
-    std::ofstream(out_dir + "/summary.json") << nlohmann::json{{"mode", "graph_slam"}, {"graph_slam", j}}.dump(2) << "\n";
+    botlab::write_file_atomic(out_dir + "/stats.json", j.dump(2) + "\n");
+    // Last: summary.json marks the directory's set of files complete.
+    botlab::write_file_atomic(out_dir + "/summary.json",
+                              nlohmann::json{{"mode", "graph_slam"}, {"graph_slam", j}}.dump(2) + "\n");
     std::cout << "graph_slam: " << st.scans << " scans, " << st.nodes << " nodes, " << st.loop_closures
               << " loop closures of " << st.loop_attempts << " attempts, " << st.optimizations
               << " optimisations, " << st.local_matches_rejected << " local matches rejected, " << st.wide_searches

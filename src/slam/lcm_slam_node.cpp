@@ -3,12 +3,14 @@
 #include <atomic>
 #include <csignal>
 #include <cstdio>
+#include <deque>
 #include <iostream>
 #include <vector>
 
 #include <lcm/lcm-cpp.hpp>
 
 #include "common/lcm_subscribe.hpp"
+#include "common/stream_clock.hpp"
 #include "common/time_utils.hpp"
 
 namespace botlab {
@@ -35,7 +37,7 @@ struct Handler {
 
 }  // namespace
 
-int run_slam_live(const std::string& lcm_url, const SlamRunOptions& opt, SlamParams params) {
+int run_slam_live(const std::string& lcm_url, const SlamRunOptions& opt, SlamParams params, const SlamLiveOptions& live) {
   configure_pose_echo(opt, &params);
   lcm::LCM lcm(lcm_url);
   if (!lcm.good()) {
@@ -57,17 +59,34 @@ int run_slam_live(const std::string& lcm_url, const SlamRunOptions& opt, SlamPar
   // lcm-gen's decode throw out of handle().
   CheckedSubscriber sub(lcm);
   if (opt.quiet) sub.set_warning_sink([](const std::string&) {});
-  sub.subscribe<lidar_t>(ch.lidar, [&](const lidar_t& m, const std::string&) {
-    h.timed([&](int64_t t) { system.on_lidar(m, t); });
-  });
+  // Scans wait here with their receive times until the socket is drained (see SlamLiveOptions).
+  std::deque<std::pair<lidar_t, int64_t>> scans;
+  sub.subscribe<lidar_t>(ch.lidar, [&](const lidar_t& m, const std::string&) { scans.emplace_back(m, utime_now()); });
+  auto process_newest_scan = [&]() {
+    while (scans.size() > 1) {
+      const auto& s = scans.front();
+      h.timed([&](int64_t) { system.on_lidar_dropped(s.first, s.second); });
+      scans.pop_front();
+    }
+    if (scans.empty()) return;
+    const auto& s = scans.front();
+    h.timed([&](int64_t) { system.on_lidar(s.first, s.second); });
+    scans.pop_front();
+    if (live.busy_ms_per_scan > 0.0) {
+      const double until = monotonic_seconds() + 1e-3 * live.busy_ms_per_scan;
+      while (monotonic_seconds() < until) {
+      }
+    }
+  };
   sub.subscribe<pose_xyt_t>(pose_channel, [&](const pose_xyt_t& m, const std::string&) {
     h.timed([&](int64_t t) { system.on_pose(m, t); });
   });
   std::vector<TimedPose> truth;  // TRUE_POSE, for the error statistics of localization and SLAM
+  StreamClock truth_clock;       // its stamps checked like the inputs' (common/stream_clock.hpp)
   const bool estimating = params.mode != SlamMode::kMappingOnly;
   if (estimating && ch.true_pose != pose_channel)
     sub.subscribe<pose_xyt_t>(ch.true_pose, [&](const pose_xyt_t& m, const std::string&) {
-      truth.push_back(timed_pose_from_msg(m));
+      if (truth_clock.check(m.utime, utime_now()) != StampVerdict::kOutlier) truth.push_back(timed_pose_from_msg(m));
     });
   if (ch.odometry != pose_channel)
     sub.subscribe<odometry_t>(ch.odometry, [&](const odometry_t& m, const std::string&) {
@@ -81,12 +100,20 @@ int run_slam_live(const std::string& lcm_url, const SlamRunOptions& opt, SlamPar
     std::cerr << "slam_main: " << slam_mode_name(params.mode) << " on " << lcm_url << " (" << ch.lidar << " + "
               << (estimating ? ch.odometry : pose_channel) << " -> " << ch.slam_map << "); Ctrl-C to stop\n";
   const double wall0 = monotonic_seconds();
-  while (!g_stop) {
-    if (lcm.handleTimeout(100) < 0 && !g_stop) {  // a signal interrupting the wait is not a failure
-      std::cerr << "slam_main: LCM receive failed\n";
-      break;
+  bool failed = false;
+  while (!g_stop && !failed) {
+    // Everything the socket holds first (cheap), then one scan: the newest.
+    for (int handled = 0; handled < live.max_drain_messages && !g_stop; ++handled) {
+      const int r = lcm.handleTimeout(scans.empty() && handled == 0 ? 100 : 0);
+      if (r < 0 && !g_stop) {  // a signal interrupting the wait is not a failure
+        std::cerr << "slam_main: LCM receive failed\n";
+        failed = true;
+      }
+      if (r <= 0) break;
     }
+    process_newest_scan();
   }
+  process_newest_scan();
   const double f0 = monotonic_seconds();
   system.finish(utime_now());
   h.processing_s += monotonic_seconds() - f0;
@@ -109,8 +136,8 @@ int run_slam_live(const std::string& lcm_url, const SlamRunOptions& opt, SlamPar
     rc = 1;
   }
   if (!opt.out_dir.empty()) {
-    log.reset();
     try {
+      log->close();  // slam.log is renamed into place before the summary lists it
       write_slam_outputs(opt.out_dir, system, summary);
     } catch (const std::exception& e) {
       std::cerr << "slam_main: " << e.what() << "\n";

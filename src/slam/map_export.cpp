@@ -1,25 +1,43 @@
 #include "slam/map_export.hpp"
 
 #include <filesystem>
-#include <fstream>
 #include <iomanip>
 #include <sstream>
+#include <string_view>
+#include <vector>
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "common/atomic_file.hpp"
 #include "slam/map_file.hpp"
 #include "slam/map_image.hpp"
 
 namespace botlab {
 
-void save_map_png(const std::string& path, const OccupancyGrid& grid) {
+namespace {
+
+// Encodes in memory (OpenCV's imwrite reports neither a full disk nor a failed close), then writes
+// atomically with every write checked (common/atomic_file.hpp).
+void write_image(const std::string& path, const char* ext, const cv::Mat& img, const std::vector<int>& params) {
+  std::vector<uint8_t> bytes;
   bool ok = false;
   try {
-    ok = cv::imwrite(path, map_to_gray(grid));
+    ok = cv::imencode(ext, img, bytes, params);
   } catch (const cv::Exception& e) {
-    throw MapFileError(path + ": cannot write PNG: " + e.what());
+    throw MapFileError(path + ": cannot encode the image: " + e.what());
   }
-  if (!ok) throw MapFileError(path + ": cannot write PNG");
+  if (!ok || bytes.empty()) throw MapFileError(path + ": cannot encode the image");
+  try {
+    write_file_atomic(path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+  } catch (const FileWriteError& e) {
+    throw MapFileError(e.what());
+  }
+}
+
+}  // namespace
+
+void save_map_png(const std::string& path, const OccupancyGrid& grid) {
+  write_image(path, ".png", map_to_gray(grid), {});
 }
 
 std::string ros_map_yaml(const std::string& image_file, const OccupancyGrid& grid) {
@@ -45,19 +63,14 @@ std::string save_map_pgm_yaml(const std::string& pgm_path, const OccupancyGrid& 
       row[x] = static_cast<uint8_t>(v > 0 ? kPgmOccupied : (v < 0 ? kPgmFree : kPgmUnknown));
     }
   }
-  bool ok = false;
-  try {
-    ok = cv::imwrite(pgm_path, img, {cv::IMWRITE_PXM_BINARY, 1});
-  } catch (const cv::Exception& e) {
-    throw MapFileError(pgm_path + ": cannot write PGM: " + e.what());
-  }
-  if (!ok) throw MapFileError(pgm_path + ": cannot write PGM");
+  write_image(pgm_path, ".pgm", img, {cv::IMWRITE_PXM_BINARY, 1});
   const std::filesystem::path p(pgm_path);
   const std::string yaml_path = std::filesystem::path(p).replace_extension(".yaml").string();
-  std::ofstream out(yaml_path);
-  out << ros_map_yaml(p.filename().string(), grid);
-  out.close();
-  if (!out) throw MapFileError(yaml_path + ": cannot write YAML");
+  try {
+    write_file_atomic(yaml_path, ros_map_yaml(p.filename().string(), grid));
+  } catch (const FileWriteError& e) {
+    throw MapFileError(e.what());
+  }
   return yaml_path;
 }
 

@@ -5,11 +5,20 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
-#include <fstream>
+#include <new>
 #include <sstream>
+
+#include "common/atomic_file.hpp"
+#include "common/text_input.hpp"
 
 namespace botlab {
 namespace {
+
+// Bounds of a map file: the header line (and blank lines before it), and the text per cell ("-127 "
+// is the longest a writer needs; the rest is room for other white space). The lines of cells are not
+// bounded on their own: a valid map's row of kMaxMapSide cells is long.
+constexpr int64_t kMaxHeaderBytes = 4096;
+constexpr int64_t kMaxBytesPerCell = 16;
 
 // A cursor over the text that knows its line number, for error messages.
 struct Cursor {
@@ -51,10 +60,8 @@ double parse_header_number(Cursor& c, const std::string& name, const char* field
   return v;
 }
 
-}  // namespace
-
-OccupancyGrid parse_map(const std::string& text, const std::string& name) {
-  Cursor c{text.data(), text.data() + text.size()};
+// The header line: origin_x origin_y width height meters_per_cell, checked.
+GridGeometry parse_header(Cursor& c, const std::string& name) {
   c.skip_space();
   if (c.p >= c.end) fail(name, c.line, "empty map file");
   const double ox = parse_header_number(c, name, "origin_x");
@@ -74,8 +81,14 @@ OccupancyGrid parse_map(const std::string& text, const std::string& name) {
     fail(name, c.line, "bad header: size " + size.str() + " exceeds the limit of " + std::to_string(kMaxMapSide) +
                            " cells a side (refused before allocating)");
   if (!(res > 0.0) || res > 100.0) fail(name, c.line, "bad header: meters_per_cell must be in (0, 100]");
+  return GridGeometry{ox, oy, res, static_cast<int>(w), static_cast<int>(h)};
+}
 
-  GridGeometry g{ox, oy, res, static_cast<int>(w), static_cast<int>(h)};
+}  // namespace
+
+OccupancyGrid parse_map(const std::string& text, const std::string& name) {
+  Cursor c{text.data(), text.data() + text.size()};
+  const GridGeometry g = parse_header(c, name);
   // Each cell needs at least two characters of text: refuse before allocating a grid the file cannot fill.
   if (static_cast<double>(text.size()) < 2.0 * static_cast<double>(g.num_cells()) - 1.0) {
     // Count what is there for a precise message.
@@ -110,30 +123,56 @@ OccupancyGrid parse_map(const std::string& text, const std::string& name) {
 }
 
 OccupancyGrid load_map(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw MapFileError(path + ": cannot open map file (" + std::strerror(errno) + ")");
-  std::ostringstream ss;
-  ss << f.rdbuf();
-  return parse_map(ss.str(), path);
+  try {
+    TextLimits limits;
+    limits.max_line_bytes = kMaxHeaderBytes;
+    limits.max_total_bytes = kMaxHeaderBytes + kMaxBytesPerCell * int64_t{kMaxMapSide} * kMaxMapSide;
+    int64_t file_bytes = -1;
+    LineReader in(path, open_text_source(path, &file_bytes), limits);
+    // The header (after any blank lines) says how many cells follow: the file may be as long as they
+    // need at a generous number of bytes per cell, and no longer.
+    std::string text, line;
+    while (in.next(&line)) {
+      text += line;
+      text += '\n';
+      if (line.find_first_not_of(" \t\r\v\f") != std::string::npos) break;
+      if (static_cast<int64_t>(text.size()) > kMaxHeaderBytes)
+        throw MapFileError(path + ":" + std::to_string(in.line_number()) + ": no header in the first " +
+                           std::to_string(kMaxHeaderBytes) + " bytes");
+    }
+    Cursor c{text.data(), text.data() + text.size()};
+    const GridGeometry g = parse_header(c, path);
+    const int64_t max_bytes = kMaxHeaderBytes + kMaxBytesPerCell * static_cast<int64_t>(g.num_cells());
+    in.set_max_total_bytes(max_bytes);
+    if (file_bytes > 0 && file_bytes <= max_bytes) text.reserve(static_cast<size_t>(file_bytes));
+    in.read_rest(&text);
+    return parse_map(text, path);
+  } catch (const TextInputError& e) {
+    throw MapFileError(e.what());
+  } catch (const std::bad_alloc&) {
+    throw MapFileError(path + ": out of memory reading the map");
+  }
 }
 
 void save_map(const std::string& path, const OccupancyGrid& grid) {
-  std::ofstream f(path);
-  if (!f) throw MapFileError(path + ": cannot write map file");
   const auto& g = grid.geometry();
-  f.precision(10);
-  f << g.origin_x << ' ' << g.origin_y << ' ' << g.width << ' ' << g.height << ' ' << g.meters_per_cell << '\n';
-  std::string row;
+  std::ostringstream header;
+  header.precision(10);
+  header << g.origin_x << ' ' << g.origin_y << ' ' << g.width << ' ' << g.height << ' ' << g.meters_per_cell << '\n';
+  std::string text = header.str();
+  text.reserve(text.size() + static_cast<size_t>(g.num_cells()) * 3);
   for (int y = 0; y < g.height; ++y) {
-    row.clear();
     for (int x = 0; x < g.width; ++x) {
-      if (x) row += ' ';
-      row += std::to_string(static_cast<int>(grid(x, y)));
+      if (x) text += ' ';
+      text += std::to_string(static_cast<int>(grid(x, y)));
     }
-    row += '\n';
-    f << row;
+    text += '\n';
   }
-  if (!f) throw MapFileError(path + ": write failed");
+  try {
+    write_file_atomic(path, text);
+  } catch (const FileWriteError& e) {
+    throw MapFileError(e.what());
+  }
 }
 
 }  // namespace botlab

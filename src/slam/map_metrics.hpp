@@ -1,5 +1,5 @@
 #pragma once
-// Map evaluation (DESIGN.md section 6), computed the same way by every tool: map correlation,
+// Map evaluation (docs/design.md section 7), computed the same way by every tool: map correlation,
 // coverage of the reachable free space, and the share of cells on which two maps disagree.
 // Maps on different grids are compared cell by cell in world coordinates: every cell of the
 // reference (truth) map is matched with the cell of the other map that contains its centre.

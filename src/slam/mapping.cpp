@@ -1,6 +1,7 @@
 #include "slam/mapping.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 #include "slam/ray_cast.hpp"
@@ -19,6 +20,32 @@ MappingStats Mapper::update(const LaserScan& scan, const Pose2D& start_pose, con
 
 MappingStats Mapper::update_rays(const std::vector<ScanRay>& rays, const Pose2D& end_pose, OccupancyGrid* grid) {
   MappingStats st;
+  const double max_range = params_.max_range_m;
+  if (params_.grow_block_m > 0.0) {
+    // The box of everything this scan will touch: the pose, each used beam's origin and its last cell.
+    double x0 = end_pose.x, x1 = end_pose.x, y0 = end_pose.y, y1 = end_pose.y;
+    for (const ScanRay& r : rays) {
+      const WorldRay w = place_ray(r, end_pose);
+      const bool hit = w.range > 0.0f && w.range <= max_range;
+      if (!hit && !(w.range > 0.0f || params_.clear_no_return)) continue;
+      const double len = hit ? static_cast<double>(w.range) + params_.hit_depth_m : max_range;
+      const double ex = w.x0 + w.dx * len, ey = w.y0 + w.dy * len;
+      x0 = std::min({x0, w.x0, ex});
+      x1 = std::max({x1, w.x0, ex});
+      y0 = std::min({y0, w.y0, ey});
+      y1 = std::max({y1, w.y0, ey});
+    }
+    const int block = std::max(1, static_cast<int>(std::lround(params_.grow_block_m / grid->meters_per_cell())));
+    const bool finite = std::isfinite(x0) && std::isfinite(x1) && std::isfinite(y0) && std::isfinite(y1);
+    const auto inside = [&](const GridGeometry& b) {
+      return finite && b.num_cells() > 0 && x0 >= b.origin_x && y0 >= b.origin_y && x1 < b.origin_x + b.width_m() &&
+             y1 < b.origin_y + b.height_m();
+    };
+    if (!inside(grid->geometry())) {
+      st.grew = finite && grid->grow_to_include(x0, y0, x1, y1, block, params_.max_grid_cells);
+      st.growth_refused = !inside(grid->geometry());
+    }
+  }
   const GridGeometry& g = grid->geometry();
   if (stamps_.size() != grid->num_cells()) {
     stamps_.assign(grid->num_cells(), 0);
@@ -37,7 +64,6 @@ MappingStats Mapper::update_rays(const std::vector<ScanRay>& rays, const Pose2D&
   origins_.resize(n);
   ends_.resize(n);
   is_hit_.resize(n);
-  const double max_range = params_.max_range_m;
 
   // Pass 1: the end cells. Hits are applied first so that misses of other beams skip them.
   for (std::size_t i = 0; i < n; ++i) {

@@ -8,6 +8,7 @@
 // most once, and a hit wins over a miss (as Cartographer's range data inserter does): several beams
 // ending in or grazing the same cell count once, so the result does not depend on the beam density
 // near the robot.
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -42,6 +43,11 @@ struct MappingParams {
   // them erases walls and the insides of boxes over a long run.
   bool clear_no_return = false;
   int ray_stride = 1;  // use every n-th beam (1 = all)
+  // > 0: the grid grows (OccupancyGrid::grow_to_include) by whole blocks of this many metres when a scan's
+  // beams (their origins, and their ends as marked or cleared) or the robot's pose fall outside it;
+  // 0: the grid is clipped at its edge. Growth stops at max_grid_cells (beyond it the grid clips).
+  double grow_block_m = 0.0;
+  std::size_t max_grid_cells = 64000000;  // 400 m x 400 m at 5 cm: 64 MB of cells
 };
 
 struct MappingStats {
@@ -50,6 +56,8 @@ struct MappingStats {
   int hits_outside = 0;      // end points outside the grid (clipped, not marked)
   int origins_outside = 0;   // beams whose origin lies outside the grid
   int cells_cleared = 0;     // cells that lost miss_odds
+  bool grew = false;         // the grid grew to hold this scan (its geometry changed)
+  bool growth_refused = false;  // it would have grown beyond max_grid_cells (or the scan is not finite)
 };
 
 class Mapper {
@@ -57,8 +65,8 @@ class Mapper {
   explicit Mapper(const MappingParams& params = {});
 
   // Adds one scan to the grid. start_pose / end_pose: the robot at scan.start_utime() and
-  // scan.end_utime(), in the grid's frame. The grid is clipped, not grown: beams leaving it are cut
-  // at its edge and counted in the returned stats.
+  // scan.end_utime(), in the grid's frame. With grow_block_m the grid grows to hold the scan first;
+  // otherwise it is clipped: beams leaving it are cut at its edge and counted in the returned stats.
   MappingStats update(const LaserScan& scan, const Pose2D& start_pose, const Pose2D& end_pose,
                       OccupancyGrid* grid);
   // The same from rays already built (in end_pose's frame), for callers that have them.

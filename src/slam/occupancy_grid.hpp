@@ -41,6 +41,15 @@ class OccupancyGrid {
 
   bool operator==(const OccupancyGrid& o) const;
 
+  // Grows the grid so that the world box [min_x, max_x] x [min_y, max_y] lies inside it, by whole blocks
+  // of block_cells cells on each side that needs it (growth is rare and its copy amortised); every cell
+  // keeps its world position and value, new cells are unknown. An empty grid (no cells) becomes the
+  // blocks of a lattice anchored at the world origin that cover the box, so grids grown from the same
+  // resolution and block size share cell boundaries. Refuses (returns false, grid unchanged) a box that is
+  // not finite or would need more than max_cells cells; returns true when the grid grew.
+  bool grow_to_include(double min_x, double min_y, double max_x, double max_y, int block_cells,
+                       std::size_t max_cells);
+
  private:
   GridGeometry geometry_;
   std::vector<int8_t> cells_;

@@ -5,6 +5,7 @@
 // Live on the LCM URL by default (lcm-logplayer can drive it), or offline with --log IN.log --out DIR.
 #include <cmath>
 #include <iostream>
+#include <memory>
 
 #include <CLI/CLI.hpp>
 
@@ -28,7 +29,7 @@ ScanStampCheck scan_stamp_of_log(const std::string& path, const ChannelNames& ch
   reader.set_warning_sink([](const std::string&) {});  // the real run reports them
   reader.on<lidar_t>(ch.lidar, [&](const lidar_t& m, int64_t event) { scans.push_back(event - m.utime); });
   reader.on<odometry_t>(ch.odometry, [&](const odometry_t& m, int64_t event) { odom.push_back(event - m.utime); });
-  reader.run();
+  reader.run([] { return OfflineStopSignals::caught() == 0; });
   return detect_scan_stamp(scans, odom, period_s);
 }
 
@@ -58,12 +59,23 @@ int main(int argc, char** argv) {
                  "mapping-only: the pose input (default: the SLAM pose channel; TRUE_POSE = ground truth)");
   app.add_option("--map-every", params.map_every_n_scans, "publish SLAM_MAP every N scans (0: only at the end)")
       ->capture_default_str()->check(CLI::NonNegativeNumber);
-  app.add_option("--map-width", map_w, "map width, metres (the map is clipped, not grown)")->capture_default_str()
+  // Without --map-width/--map-height/--map-origin the map grows as the robot goes (SlamParams::map_grows).
+  app.add_option("--map-width", map_w,
+                 "a fixed map, clipped at its edge, this wide in metres (default: the map grows as needed)")
+      ->capture_default_str()->check(CLI::PositiveNumber);
+  app.add_option("--map-height", map_h, "a fixed map this high, metres (default: grows)")->capture_default_str()
       ->check(CLI::PositiveNumber);
-  app.add_option("--map-height", map_h, "map height, metres")->capture_default_str()->check(CLI::PositiveNumber);
   app.add_option("--map-resolution", res, "metres per cell")->capture_default_str()->check(CLI::PositiveNumber);
-  app.add_option("--map-origin", origin, "world position of the map's lower-left corner (default: centred on 0, 0)")
+  app.add_option("--map-origin", origin,
+                 "a fixed map with this lower-left corner (default size 10 m x 10 m; without any of these flags the "
+                 "map grows, and a fixed one is centred on 0, 0)")
       ->expected(2);
+  app.add_option("--map-block", params.map_block_m,
+                 "a growing map grows by whole blocks of this many metres (on a lattice anchored at 0, 0)")
+      ->capture_default_str()->check(CLI::PositiveNumber);
+  app.add_option("--map-publish-budget", params.map_publish_cells_per_scan,
+                 "SLAM_MAP size budget: a map of N cells is published at most every ceil(N / budget) scans (0: none)")
+      ->capture_default_str()->check(CLI::NonNegativeNumber);
   app.add_option("--hit-odds", params.mapping.hit_odds, "log-odds added to a beam's end cell")->capture_default_str()
       ->check(CLI::Range(0, 127));
   app.add_option("--miss-odds", params.mapping.miss_odds, "log-odds taken from cells a beam passes")
@@ -181,6 +193,11 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber)->group(mcl);
   app.add_flag("--no-progress", no_progress, "no progress bar");
   app.add_flag("--quiet,-q", opt.quiet, "no warnings or final line on stderr");
+  SlamLiveOptions live;
+  app.add_option("--busy-ms-per-scan", live.busy_ms_per_scan,
+                 "live, tests: spend this many ms on the CPU after each scan, as a slower machine would "
+                 "(scans that queue meanwhile are dropped but the newest)")
+      ->capture_default_str()->check(CLI::Range(0.0, 10000.0));
   add_channel_flags(app, opt.channels);
   add_lcm_url_flag(app, lcm_url);
   CLI11_PARSE(app, argc, argv);
@@ -217,6 +234,11 @@ int main(int argc, char** argv) {
   }
 
   GridGeometry& g = params.map_geometry;
+  params.map_grows = app.count("--map-width") + app.count("--map-height") + app.count("--map-origin") == 0;
+  if (params.map_grows && params.map_block_m < res) {
+    std::cerr << "slam_main: --map-block " << params.map_block_m << " is smaller than a cell (" << res << " m)\n";
+    return 2;
+  }
   g.meters_per_cell = res;
   g.width = static_cast<int>(std::lround(map_w / res));
   g.height = static_cast<int>(std::lround(map_h / res));
@@ -235,7 +257,11 @@ int main(int argc, char** argv) {
       std::cerr << "slam_main: --scan-start-offset " << start_offset << ": not a number of periods or 'auto'\n";
       return 2;
     }
-  } else if (!log_path.empty()) {
+  }
+  // Offline, SIGINT / SIGTERM from here on stop the run, which then writes what it has.
+  std::unique_ptr<OfflineStopSignals> stop_signals;
+  if (!log_path.empty()) stop_signals = std::make_unique<OfflineStopSignals>();
+  if (start_offset == "auto" && !log_path.empty()) {
     try {
       const ScanStampCheck c = scan_stamp_of_log(log_path, opt.channels,
                                                  scan_period > 0.0 ? scan_period : params.scan_import.scan_period_s);
@@ -264,7 +290,7 @@ int main(int argc, char** argv) {
       const OfflineResult r = run_slam_offline(log_path, opt, params);
       return r.stats.scans_processed > 0 ? 0 : 1;  // nothing mapped: a wrong channel or not a log
     }
-    return run_slam_live(resolve_lcm_url(lcm_url), opt, params);
+    return run_slam_live(resolve_lcm_url(lcm_url), opt, params, live);
   } catch (const std::exception& e) {
     std::cerr << "slam_main: " << e.what() << "\n";
     return 1;

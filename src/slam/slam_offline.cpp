@@ -1,8 +1,11 @@
 #include "slam/slam_offline.hpp"
 
+#include <signal.h>
 #include <unistd.h>
 
+#include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <iostream>
 #include <stdexcept>
 #include <vector>
@@ -37,10 +40,29 @@ class ProgressBar {
   int last_pct_ = -1;
 };
 
+volatile std::sig_atomic_t g_stop_signal = 0;
+extern "C" void on_stop_signal(int sig) { g_stop_signal = sig; }
+
 }  // namespace
+
+OfflineStopSignals::OfflineStopSignals() {
+  struct sigaction sa {};
+  sa.sa_handler = on_stop_signal;
+  sigemptyset(&sa.sa_mask);
+  ::sigaction(SIGINT, &sa, &old_int_);
+  ::sigaction(SIGTERM, &sa, &old_term_);
+}
+
+OfflineStopSignals::~OfflineStopSignals() {
+  ::sigaction(SIGINT, &old_int_, nullptr);
+  ::sigaction(SIGTERM, &old_term_, nullptr);
+}
+
+int OfflineStopSignals::caught() { return g_stop_signal; }
 
 OfflineResult run_slam_offline(const std::string& log_path, const SlamRunOptions& opt, SlamParams params) {
   configure_pose_echo(opt, &params);
+  const OfflineStopSignals signals;
   LogReader reader(log_path);
   if (opt.quiet) reader.set_warning_sink([](const std::string&) {});
   std::unique_ptr<LogWriter> log;
@@ -73,16 +95,17 @@ OfflineResult run_slam_offline(const std::string& log_path, const SlamRunOptions
   ProgressBar bar(opt.progress && !opt.quiet && isatty(STDERR_FILENO));
   const double wall0 = monotonic_seconds();
   int64_t events = 0;
-  while (reader.step()) {
+  while (signals.caught() == 0 && reader.step()) {
     if ((++events & 63) == 0) bar.update(reader.progress(), system.stats().scans_processed);
   }
+  const int stop_signal = signals.caught();
   timed([&] { system.finish(reader.stats().last_utime); });
   bar.update(1.0, system.stats().scans_processed);
   bar.done();
   const double wall_s = monotonic_seconds() - wall0;
 
   const LogReadStats& rs = reader.stats();
-  if (estimating && system.stats().odometry_received == 0)
+  if (estimating && system.stats().odometry_received == 0 && stop_signal == 0)
     throw std::runtime_error(log_path + ": no " + opt.channels.odometry + " message: " +
                              slam_mode_name(params.mode) + " needs odometry for its action model (" +
                              std::to_string(system.stats().scans_received) +
@@ -95,6 +118,9 @@ OfflineResult run_slam_offline(const std::string& log_path, const SlamRunOptions
   r.summary["pose_channel"] = pose_channel;
   r.summary["log_duration_s"] = duration_s;
   r.summary["log_truncated"] = rs.truncated;
+  // A run stopped by a signal mapped only the first part of the log; its outputs are complete for that part.
+  r.summary["stopped_by_signal"] = stop_signal == 0 ? nlohmann::json(nullptr) : nlohmann::json(strsignal(stop_signal));
+  r.summary["log_read_fraction"] = reader.progress();
   r.summary["processing_s"] = processing_s;
   r.summary["wall_s"] = wall_s;
   r.summary["ms_per_scan"] = r.stats.scans_processed > 0 ? 1e3 * processing_s / r.stats.scans_processed : 0.0;
@@ -102,11 +128,14 @@ OfflineResult run_slam_offline(const std::string& log_path, const SlamRunOptions
   r.summary["real_time_factor_processing"] = processing_s > 0 ? duration_s / processing_s : 0.0;
   add_trajectory_results(opt.out_dir, system, truth, &r.summary);
   if (!opt.out_dir.empty()) {
-    log.reset();  // close slam.log before the summary says it is complete
+    log->close();  // slam.log is complete (and renamed) before the summary lists it
     write_slam_outputs(opt.out_dir, system, r.summary);
   }
   r.map = system.map();
   if (!opt.quiet) {
+    if (stop_signal != 0)
+      std::fprintf(stderr, "slam_main: stopped by %s after %.0f%% of the log\n", strsignal(stop_signal),
+                   100.0 * reader.progress());
     std::fprintf(stderr, "slam_main: %lld scans in %.3f s (log %.1f s, real-time factor %.0f, %.3f ms/scan)%s%s\n",
                  static_cast<long long>(r.stats.scans_processed), wall_s, duration_s,
                  r.summary["real_time_factor"].get<double>(), r.summary["ms_per_scan"].get<double>(),

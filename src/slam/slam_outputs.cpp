@@ -1,25 +1,66 @@
 #include "slam/slam_outputs.hpp"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <filesystem>
 
 #include "common/angles.hpp"
-#include <fstream>
+#include <ctime>
 #include <iostream>
 #include <stdexcept>
 
 #include "slam/map_export.hpp"
 #include "slam/map_file.hpp"
 #include "slam/trajectory_metrics.hpp"
+#include "common/atomic_file.hpp"
 #include "common/tum.hpp"
 
 namespace botlab {
 
-std::unique_ptr<LogWriter> open_slam_log(const std::string& out_dir) {
+namespace {
+
+// Every file a run writes into its --out directory; summary.json, written last, marks the set complete.
+const std::vector<std::string>& run_files() {
+  static const std::vector<std::string> names = {"summary.json", "map.map",        "map.png",
+                                                 "map.pgm",      "map.yaml",       "slam.log",
+                                                 "trajectory.tum", "trajectory_optimized.tum", "truth.tum"};
+  return names;
+}
+
+std::string utc_now() {
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char s[32];
+  std::strftime(s, sizeof s, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return s;
+}
+
+}  // namespace
+
+void prepare_output_dir(const std::string& out_dir) {
+  namespace fs = std::filesystem;
   std::error_code ec;
-  std::filesystem::create_directories(out_dir, ec);
+  fs::create_directories(out_dir, ec);
   if (ec) throw std::runtime_error(out_dir + ": cannot create the output directory: " + ec.message());
-  return std::make_unique<LogWriter>((std::filesystem::path(out_dir) / "slam.log").string());
+  // summary.json first: until this run writes its own, the directory claims no complete run.
+  for (const std::string& name : run_files()) {
+    const fs::path p = fs::path(out_dir) / name;
+    if (fs::symlink_status(p, ec).type() == fs::file_type::regular && !fs::remove(p, ec) && ec)
+      throw std::runtime_error(p.string() + ": cannot remove the previous run's file: " + ec.message());
+  }
+  // Temporaries of killed runs (common/atomic_file.hpp names them NAME.partial-PID-N).
+  for (const auto& e : fs::directory_iterator(out_dir, ec)) {
+    const std::string f = e.path().filename().string();
+    for (const std::string& name : run_files())
+      if (f.rfind(name + kPartialSuffix, 0) == 0) fs::remove(e.path(), ec);
+  }
+}
+
+std::unique_ptr<LogWriter> open_slam_log(const std::string& out_dir) {
+  prepare_output_dir(out_dir);
+  return std::make_unique<LogWriter>((std::filesystem::path(out_dir) / "slam.log").string(), LogWriteMode::kAtomic);
 }
 
 SlamOutputs recording_outputs(const SlamRunOptions& opt, LogWriter* log, SlamOutputs also) {
@@ -67,13 +108,21 @@ nlohmann::json slam_summary(const SlamSystem& system) {
   j["odometry_rejected"] = s.odometry_rejected;
   j["odometry_out_of_order"] = s.odometry_out_of_order;
   j["scans_out_of_order"] = s.scans_out_of_order;
+  j["scans_stamp_outliers"] = s.scans_stamp_outliers;
+  j["odometry_stamp_outliers"] = s.odometry_stamp_outliers;
+  j["poses_stamp_outliers"] = s.poses_stamp_outliers;
+  j["stream_restarts"] = s.stream_restarts;
+  j["scans_without_returns"] = s.scans_without_returns;
+  j["scans_dropped_busy"] = s.scans_dropped_busy;
   j["maps_published"] = s.maps_published;
   j["hits_outside_map"] = s.hits_outside_map;
   j["beams_from_outside_map"] = s.beams_from_outside;
   j["scan_utime_span_s"] = static_cast<double>(s.last_scan_utime - s.first_scan_utime) * 1e-6;
   j["last_scan_period_s"] = s.last_scan_period_s;
   j["map"] = {{"origin_x", g.origin_x}, {"origin_y", g.origin_y}, {"width", g.width},
-              {"height", g.height}, {"meters_per_cell", g.meters_per_cell}, {"grows", false}};
+              {"height", g.height}, {"meters_per_cell", g.meters_per_cell}, {"grows", p.map_grows}};
+  j["map_growths"] = s.map_growths;
+  j["maps_deferred"] = s.maps_deferred;
   j["mapping"] = {{"hit_odds", p.mapping.hit_odds}, {"miss_odds", p.mapping.miss_odds},
                   {"max_range_m", p.mapping.max_range_m}, {"ray_stride", p.mapping.ray_stride},
                   {"clear_no_return", p.mapping.clear_no_return},
@@ -164,11 +213,17 @@ void write_slam_outputs(const std::string& out_dir, const SlamSystem& system, co
   save_map((d / "map.map").string(), system.map());
   save_map_png((d / "map.png").string(), system.map());
   save_map_pgm_yaml((d / "map.pgm").string(), system.map());
-  const std::string path = (d / "summary.json").string();
-  std::ofstream out(path);
-  out << summary.dump(2) << "\n";
-  out.close();
-  if (!out) throw std::runtime_error(path + ": cannot write");
+  // The run's stamp: when it finished and every file of the set with its size, so a reader can tell
+  // this run's files from any other's.
+  nlohmann::json s = summary;
+  nlohmann::json files = nlohmann::json::object();
+  for (const std::string& name : run_files()) {
+    if (name == "summary.json") continue;
+    const auto size = std::filesystem::file_size(d / name, ec);
+    if (!ec) files[name] = size;
+  }
+  s["run"] = {{"finished_utc", utc_now()}, {"pid", static_cast<int64_t>(::getpid())}, {"files", files}};
+  write_file_atomic((d / "summary.json").string(), s.dump(2) + "\n");
 }
 
 }  // namespace botlab

@@ -26,6 +26,31 @@ const char* slam_loop_edges_name(SlamLoopEdges e) {
 }
 
 namespace {
+// The mapper of a mode: a growing map grows in mapping-only and full SLAM (localization maps nothing).
+MappingParams mapping_params_for(const SlamParams& p) {
+  MappingParams m = p.mapping;
+  const bool grows = p.map_grows && p.mode != SlamMode::kLocalizationOnly;
+  m.grow_block_m = grows ? p.map_block_m : 0.0;
+  m.max_grid_cells = p.map_max_cells;
+  return m;
+}
+
+// A growing map's start: the lattice blocks covering a block-sized square centred on the pose.
+OccupancyGrid start_map_around(const Pose2D& pose, const SlamParams& p) {
+  GridGeometry g;
+  g.meters_per_cell = p.map_geometry.meters_per_cell;
+  OccupancyGrid m(g);
+  const int block = std::max(1, static_cast<int>(std::lround(p.map_block_m / g.meters_per_cell)));
+  const double h = 0.5 * p.map_block_m;
+  if (!m.grow_to_include(pose.x - h, pose.y - h, pose.x + h, pose.y + h, block, p.map_max_cells))
+    m.grow_to_include(-h, -h, h, h, block, p.map_max_cells);  // a pose too far out: start at the origin
+  return m;
+}
+
+bool has_returns(const LaserScan& scan) {
+  return std::any_of(scan.ranges.begin(), scan.ranges.end(), [](float r) { return r > 0.0f; });
+}
+
 PoseBufferParams pose_buffer_params(const SlamParams& p) {
   PoseBufferParams b;
   b.capacity = p.pose_buffer_capacity;
@@ -37,10 +62,13 @@ PoseBufferParams pose_buffer_params(const SlamParams& p) {
 SlamSystem::SlamSystem(const SlamParams& params, SlamOutputs outputs)
     : params_(params),
       out_(std::move(outputs)),
-      mapper_(params.mapping),
+      mapper_(mapping_params_for(params)),
       poses_(pose_buffer_params(params)),
       odometry_(pose_buffer_params(params)),
       odometry_continuity_(params.odometry_continuity),
+      lidar_clock_(params.stream_clock),
+      odometry_clock_(params.stream_clock),
+      pose_clock_(params.stream_clock),
       filter_(params.pf),
       matcher_(params.slam_match),
       loop_(params.slam_loop),
@@ -49,18 +77,25 @@ SlamSystem::SlamSystem(const SlamParams& params, SlamOutputs outputs)
     if (params_.localization_map.geometry().num_cells() == 0)
       throw std::invalid_argument("localization-only needs a map (localization_map is empty)");
     params_.map_geometry = params_.localization_map.geometry();
+    params_.map_grows = false;  // the map file as given
   }
   if (params_.pf.num_particles <= 0)
     throw std::invalid_argument("the particle count must be positive (got " + std::to_string(params_.pf.num_particles) + ")");
   const GridGeometry& g = params_.map_geometry;
-  if (g.width <= 0 || g.height <= 0 || !(g.meters_per_cell > 0.0))
+  if (params_.map_grows) {
+    if (!(g.meters_per_cell > 0.0) || !std::isfinite(g.meters_per_cell) || !std::isfinite(params_.map_block_m) ||
+        params_.map_block_m < g.meters_per_cell || params_.map_max_cells == 0)
+      throw std::invalid_argument("a growing map needs a positive cell size and a block of at least one cell (cell " +
+                                  std::to_string(g.meters_per_cell) + " m, block " +
+                                  std::to_string(params_.map_block_m) + " m)");
+  } else if (g.width <= 0 || g.height <= 0 || !(g.meters_per_cell > 0.0))
     throw std::invalid_argument("map size must be positive (width " + std::to_string(g.width) + ", height " +
                                 std::to_string(g.height) + ", cell " + std::to_string(g.meters_per_cell) + " m)");
   if (params_.mapping.hit_odds < 0 || params_.mapping.miss_odds < 0 || params_.mapping.hit_odds > 127 ||
       params_.mapping.miss_odds > 127)
     throw std::invalid_argument("hit and miss odds must lie in [0, 127]");
   if (!(params_.mapping.max_range_m > 0.0f)) throw std::invalid_argument("max range must be positive");
-  map_ = OccupancyGrid(g);
+  map_ = params_.map_grows ? start_map_around(params_.initial_pose, params_) : OccupancyGrid(g);
   if (params_.mode == SlamMode::kLocalizationOnly) {
     map_ = params_.localization_map;
     params_.localization_map = OccupancyGrid();  // one copy is enough
@@ -86,8 +121,44 @@ void SlamSystem::warn_once(const std::string& key, const std::string& text) {
   if (out_.warning) out_.warning(text);
 }
 
+void SlamSystem::on_stream_restart(const char* stream, int64_t utime) {
+  ++stats_.stream_restarts;
+  warn_once(std::string("restart-") + stream,
+            std::string("the ") + stream + " stream restarted at utime " + std::to_string(utime) +
+                " (a replayed log or a rebooted source): followed from here (further restarts are counted)");
+  // Scans waiting for poses of the old stream will not get them.
+  stats_.scans_without_pose += static_cast<int64_t>(pending_.size());
+  pending_.clear();
+}
+
+bool SlamSystem::accept_scan_stamp(const lidar_t& msg, int64_t event_utime) {
+  const StampVerdict v = lidar_clock_.check(msg.utime, event_utime);
+  if (v == StampVerdict::kOutlier) {
+    ++stats_.scans_stamp_outliers;
+    warn_once("scan-stamp", "lidar scan at utime " + std::to_string(msg.utime) +
+                                " is far from the scan stream's recent stamps; skipped (further ones are "
+                                "counted in the summary)");
+    return false;
+  }
+  if (v == StampVerdict::kRestart) {
+    have_scan_ = false;
+    have_accepted_scan_ = false;
+    on_stream_restart("lidar", msg.utime);
+  }
+  return true;
+}
+
+void SlamSystem::on_lidar_dropped(const lidar_t& msg, int64_t event_utime) {
+  ++stats_.scans_received;
+  ++stats_.scans_dropped_busy;
+  if (!accept_scan_stamp(msg, event_utime)) return;
+  last_scan_msg_utime_ = msg.utime;
+  have_scan_ = true;
+}
+
 void SlamSystem::on_lidar(const lidar_t& msg, int64_t event_utime) {
   ++stats_.scans_received;
+  if (!accept_scan_stamp(msg, event_utime)) return;
   ScanImportParams ip = params_.scan_import;
   if (params_.measure_scan_period && have_scan_) {
     // In doubles: absurd stamps (a corrupt message) would overflow the int64 difference.
@@ -115,6 +186,13 @@ void SlamSystem::on_lidar(const lidar_t& msg, int64_t event_utime) {
   last_accepted_scan_utime_ = msg.utime;
   have_accepted_scan_ = true;
   stats_.last_scan_period_s = ip.scan_period_s;
+  if (!has_returns(scan)) {
+    // Processed all the same (localization follows odometry through it), but neither weighted nor mapped.
+    ++stats_.scans_without_returns;
+    warn_once("no-returns", "lidar scan at utime " + std::to_string(msg.utime) +
+                                " has no valid beam (all NaN, zero or out of range): the pose follows "
+                                "odometry until scans return (the count is in the summary)");
+  }
   pending_.push_back(std::move(scan));
   while (pending_.size() > params_.max_pending_scans) {
     pending_.pop_front();
@@ -127,6 +205,17 @@ void SlamSystem::on_lidar(const lidar_t& msg, int64_t event_utime) {
 void SlamSystem::on_pose(const pose_xyt_t& msg, int64_t event_utime) {
   ++stats_.poses_received;
   if (params_.mode != SlamMode::kMappingOnly) return;  // the estimators make their own poses
+  const StampVerdict v = pose_clock_.check(msg.utime, event_utime);
+  if (v == StampVerdict::kOutlier) {
+    ++stats_.poses_stamp_outliers;
+    warn_once("pose-stamp", "pose at utime " + std::to_string(msg.utime) +
+                                " is far from the pose stream's recent stamps; ignored (further ones are counted)");
+    return;
+  }
+  if (v == StampVerdict::kRestart) {
+    poses_.clear();
+    on_stream_restart("pose", msg.utime);
+  }
   if (!poses_.add(timed_pose_from_msg(msg))) {
     ++stats_.poses_out_of_order;
     return;
@@ -134,14 +223,28 @@ void SlamSystem::on_pose(const pose_xyt_t& msg, int64_t event_utime) {
   process_ready(event_utime, false);
 }
 
-void SlamSystem::on_odometry(const odometry_t& msg, int64_t /*event_utime*/) {
+void SlamSystem::on_odometry(const odometry_t& msg, int64_t event_utime) {
   ++stats_.odometry_received;
+  const StampVerdict v = odometry_clock_.check(msg.utime, event_utime);
+  if (v == StampVerdict::kOutlier) {
+    ++stats_.odometry_stamp_outliers;
+    warn_once("odometry-stamp", "odometry at utime " + std::to_string(msg.utime) +
+                                    " is far from the odometry stream's recent stamps; ignored (further ones "
+                                    "are counted in the summary)");
+    return;
+  }
+  if (v == StampVerdict::kRestart) {
+    // The new stream goes on from the last continuous pose (no motion across the restart).
+    odometry_.clear();
+    odometry_continuity_.restart();
+    on_stream_restart("odometry", msg.utime);
+  }
   bool jumped = false;
   const std::optional<TimedPose> odom = odometry_continuity_.correct(timed_pose_from_msg(msg), &jumped);
   if (!odom) {
     ++stats_.odometry_rejected;
     warn_once("bad-odometry", "odometry at utime " + std::to_string(msg.utime) +
-                                  " has a NaN or infinite field and is ignored (the count is in the summary)");
+                                  " has a NaN, infinite or absurd field and is ignored (the count is in the summary)");
     return;
   }
   if (jumped) {
@@ -222,6 +325,8 @@ void SlamSystem::deskew_heading_changes(const LaserScan& scan, const PoseBuffer&
 
 void SlamSystem::map_scan(const LaserScan& scan, const Pose2D& start, const Pose2D& end, const Pose2D& odom_end) {
   const bool graph = loop_closure_ran();
+  // A growing map starts around the first mapped pose (mapping-only learns it from its pose input).
+  if (params_.map_grows && !have_mapped_) map_ = start_map_around(end, params_);
   MappingStats ms;
   if (graph) {
     // The same as Mapper::update, with the rays kept for rebuilding the map at optimised poses.
@@ -234,9 +339,14 @@ void SlamSystem::map_scan(const LaserScan& scan, const Pose2D& start, const Pose
   }
   stats_.hits_outside_map += ms.hits_outside;
   stats_.beams_from_outside += ms.origins_outside;
-  if (ms.hits_outside > 0)
+  if (ms.grew) ++stats_.map_growths;
+  if (ms.growth_refused)
+    warn_once("growth-refused", "the map would grow beyond " + std::to_string(params_.map_max_cells) +
+                                    " cells (or a pose is not finite); it is clipped there (the count of clipped "
+                                    "end points is in the summary)");
+  else if (ms.hits_outside > 0)
     warn_once("clip", "beam end points fall outside the map, which is clipped (not grown); use a larger map "
-                      "size to keep them (the count is in the summary)");
+                      "size, or no fixed size so that it grows, to keep them (the count is in the summary)");
   map_dirty_ = true;
   filter_map_stale_ = true;
   match_grid_stale_ = true;
@@ -311,7 +421,8 @@ void SlamSystem::apply_optimization(const Pose2D& newest_before) {
   pending_correction_ = corrected_ ? compose(t, pending_correction_) : t;
   corrected_ = true;
   // The map again from every mapped scan at its node's optimised pose.
-  map_ = OccupancyGrid(params_.map_geometry);
+  // A growing map keeps its extent (and grows again if the optimised poses reach further).
+  map_ = OccupancyGrid(params_.map_grows ? map_.geometry() : params_.map_geometry);
   const auto& nodes = loop_.graph().nodes();
   for (const MappedScan& m : mapped_scans_) mapper_.update_rays(m.rays, compose(nodes[m.node], m.from_node), &map_);
   filter_.set_map(map_);
@@ -337,6 +448,13 @@ Pose2D SlamSystem::localize(const LaserScan& scan, const Pose2D& odom_start, con
   const bool slam = params_.mode == SlamMode::kFullSlam;
   *map_it = false;
   if (slam && !have_mapped_) {
+    if (!has_returns(scan) || moved_before_map_) {
+      // Scans without a return before the first map: nothing to map or weight, the pose follows odometry
+      // (the filter's predicted cloud) and the first scan with returns is mapped where that left it.
+      moved_before_map_ = true;
+      *map_it = has_returns(scan);
+      return filter_.update(scan, odom_start, odom_end);
+    }
     // The first scan makes the map from the initial pose; its odometry is the filter's reference.
     filter_.predict(odom_end);
     *map_it = true;
@@ -367,10 +485,13 @@ Pose2D SlamSystem::localize(const LaserScan& scan, const Pose2D& odom_start, con
     est = filter_.update(scored, odom_start, odom_end);
     if (slam && params_.slam_ml_estimate) {
       // The filter's estimate (the weighted mean near the best particle) is replaced by the most likely
-      // pose of this scan on the map; a skipped (stationary) scan keeps the last one.
+      // pose of this scan on the map; a scan the filter did not weight keeps the last one, moved by the
+      // odometry since (a stationary robot: the same pose; a scan without returns: the
+      // pose follows odometry instead of freezing).
       if (filter_.quality().updated) est = most_likely_pose(est);
-      else if (have_ml_estimate_) est = ml_estimate_;
+      else if (have_ml_estimate_) est = compose(ml_estimate_, relative(ml_odom_, odom_end));
       ml_estimate_ = est;
+      ml_odom_ = odom_end;
       have_ml_estimate_ = true;
     }
   }
@@ -503,7 +624,7 @@ void SlamSystem::process_scan(const LaserScan& scan, const Pose2D& start, const 
     s_pose = compose(e_pose, relative(end, start));
   }
   corrected_ = false;
-  if (map_it) map_scan(scan, s_pose, e_pose, end);
+  if (map_it && has_returns(scan)) map_scan(scan, s_pose, e_pose, end);
   if (corrected_) e_pose = compose(pending_correction_, e_pose);  // a loop closure moved the map frame
   if (estimated) {
     trajectory_.push_back({scan.end_utime(), e_pose});
@@ -523,8 +644,10 @@ void SlamSystem::process_scan(const LaserScan& scan, const Pose2D& start, const 
     publish_particles(scan.utime, event_utime);
   const bool fixed_map = params_.mode == SlamMode::kLocalizationOnly;
   if (map_dirty_ && (fixed_map || (params_.map_every_n_scans > 0 &&
-                                   stats_.scans_processed % params_.map_every_n_scans == 0)))
-    publish_map(scan.utime, event_utime);
+                                   stats_.scans_processed % params_.map_every_n_scans == 0))) {
+    if (fixed_map || map_within_budget()) publish_map(scan.utime, event_utime);
+    else ++stats_.maps_deferred;
+  }
 }
 
 void SlamSystem::publish_particles(int64_t utime, int64_t event_utime) {
@@ -543,8 +666,17 @@ void SlamSystem::publish_particles(int64_t utime, int64_t event_utime) {
   out_.particles(msg, event_utime);
 }
 
+bool SlamSystem::map_within_budget() const {
+  if (params_.map_publish_cells_per_scan <= 0 || !map_published_) return true;
+  const int64_t cells = static_cast<int64_t>(map_.num_cells());
+  const int64_t gap = (cells + params_.map_publish_cells_per_scan - 1) / params_.map_publish_cells_per_scan;
+  return stats_.scans_processed - last_map_publish_scan_ >= gap;
+}
+
 void SlamSystem::publish_map(int64_t utime, int64_t event_utime) {
   map_dirty_ = false;
+  map_published_ = true;
+  last_map_publish_scan_ = stats_.scans_processed;
   ++stats_.maps_published;
   if (out_.map) out_.map(grid_to_msg(map_, utime), event_utime);
 }

@@ -33,6 +33,7 @@
 #include "common/lcm_convert.hpp"
 #include "common/odometry_continuity.hpp"
 #include "common/pose_buffer.hpp"
+#include "common/stream_clock.hpp"
 #include "slam/loop_closer.hpp"
 #include "slam/mapping.hpp"
 #include "slam/occupancy_grid.hpp"
@@ -63,10 +64,23 @@ struct SlamParams {
   bool measure_scan_period = true;
   double min_measured_period_s = 0.02;
   double max_measured_period_s = 0.5;
-  // The map: botlab's 10 m x 10 m centred on the start, 5 cm cells. It is clipped, not grown (beams
-  // leaving it are counted in SlamStats and reported once).
+  // The map grows as the robot goes (mapping-only and full SLAM): it starts as the map_block_m blocks
+  // around the first pose (botlab's 10 m x 10 m for a start at the origin) and grows by whole blocks,
+  // on a lattice of map_block_m anchored at the world origin, whenever a scan reaches past its edge
+  // (slam/mapping.hpp, MappingParams::grow_block_m), up to map_max_cells. map_grows false: the fixed
+  // map_geometry (botlab's 10 m x 10 m centred on the origin), clipped at its edge (beams leaving it are
+  // counted in SlamStats and reported once). map_geometry.meters_per_cell is the cell size either way.
+  // Localization-only uses its map as given.
+  bool map_grows = true;
+  double map_block_m = 5.0;
+  std::size_t map_max_cells = 64000000;
   GridGeometry map_geometry{-5.0, -5.0, 0.05, 200, 200};
   int map_every_n_scans = 1;  // publish SLAM_MAP after every n-th scan (0: only at finish())
+  // SLAM_MAP's size budget: a map of N cells is published at most once every ceil(N / budget) scans (and
+  // map_every_n_scans), so a map of up to budget cells goes out with every scan and a 100 m x 100 m map
+  // (4 million cells at 5 cm, 4 MB) every 20th (2 s at 10 Hz): at most ~budget bytes per scan on LCM.
+  // 0: no budget.
+  int64_t map_publish_cells_per_scan = 200000;
   bool publish_pose = true;   // emit the pose used for each scan (off when it would echo its own input)
   // A scan is processed once the pose buffer reaches its end time. At its start, and at finish() for
   // the last scans, poses within this margin are extrapolated (clamped); beyond it the scan is dropped.
@@ -82,6 +96,10 @@ struct SlamParams {
   // zeroes it, a reset) is taken as a reset of its frame, not as motion: the step becomes no motion and
   // the stream stays continuous, so the particles are not teleported (common/odometry_continuity.hpp).
   OdometryContinuityParams odometry_continuity;
+  // Each input stream's stamps are checked against its recent stamps and the event times they arrived
+  // at (common/stream_clock.hpp): a stamp far off is an outlier (counted, never the reference later
+  // messages are ordered by); a stream that restarts elsewhere in time is followed after a confirmation.
+  StreamClockParams stream_clock;
 
   // Localization and full SLAM: the particle filter and where it starts.
   ParticleFilterParams pf;
@@ -183,8 +201,16 @@ struct SlamStats {
   int64_t odometry_rejected = 0;     // odometry with a NaN or infinite field: ignored
   int64_t odometry_out_of_order = 0; // not after the newest odometry (a duplicate, or time went backwards): ignored
   int64_t scans_out_of_order = 0;    // utime not after the previous scan's (time went backwards): dropped
+  int64_t scans_stamp_outliers = 0;     // utime far from the scan stream's recent stamps: dropped
+  int64_t odometry_stamp_outliers = 0;  // the same for ODOMETRY
+  int64_t poses_stamp_outliers = 0;     // the same for the pose input (mapping-only)
+  int64_t stream_restarts = 0;          // input streams that restarted elsewhere in time (followed)
+  int64_t scans_without_returns = 0;    // scans with no valid beam: the pose follows odometry, not mapped
+  int64_t scans_dropped_busy = 0;       // live: dropped unprocessed while a newer scan waited (on_lidar_dropped)
   int64_t maps_published = 0;
   int64_t hits_outside_map = 0;     // end points clipped at the map edge
+  int64_t map_growths = 0;          // growing map: scans that made it grow
+  int64_t maps_deferred = 0;        // SLAM_MAP updates held back by the size budget
   int64_t beams_from_outside = 0;   // beams whose origin was outside the map
   int64_t first_scan_utime = 0, last_scan_utime = 0;
   double last_scan_period_s = 0.0;  // the period used to spread the last scan's beam times
@@ -219,6 +245,9 @@ class SlamSystem {
   SlamSystem(const SlamParams& params, SlamOutputs outputs);
 
   void on_lidar(const lidar_t& msg, int64_t event_utime);
+  // A scan the live adapter dropped unprocessed (it could not keep up): counted, and its stamp still
+  // measures the scan period and checks the scan stream's clock.
+  void on_lidar_dropped(const lidar_t& msg, int64_t event_utime);
   // The pose input of mapping-only mode (SLAM_POSE, or TRUE_POSE with --pose-channel).
   void on_pose(const pose_xyt_t& msg, int64_t event_utime);
   void on_odometry(const odometry_t& msg, int64_t event_utime);
@@ -259,6 +288,8 @@ class SlamSystem {
   void apply_optimization(const Pose2D& newest_before);
   void publish_particles(int64_t utime, int64_t event_utime);
   void publish_map(int64_t utime, int64_t event_utime);
+  // SLAM_MAP's size budget (SlamParams::map_publish_cells_per_scan) allows a map now.
+  bool map_within_budget() const;
   void warn_once(const std::string& key, const std::string& text);
 
   SlamParams params_;
@@ -268,6 +299,11 @@ class SlamSystem {
   PoseBuffer poses_;      // the pose input (mapping-only)
   PoseBuffer odometry_;   // for the action model of localization and full SLAM
   OdometryContinuity odometry_continuity_;  // odometry resets become no motion
+  StreamClock lidar_clock_, odometry_clock_, pose_clock_;
+  // A restarted stream: what was waiting on the old one is dropped.
+  void on_stream_restart(const char* stream, int64_t utime);
+  // The scan stream's clock check; false for an outlier (counted).
+  bool accept_scan_stamp(const lidar_t& msg, int64_t event_utime);
   ParticleFilter filter_;
   std::vector<TimedPose> trajectory_;
   Pose2D last_mapped_pose_;
@@ -275,6 +311,7 @@ class SlamSystem {
   bool filter_has_map_ = false;    // full SLAM: the filter's sensor model has seen a map
   bool filter_map_stale_ = false;  // full SLAM: the map changed since the filter last saw it
   bool weighted_once_ = false;     // full SLAM: the filter has weighted a scan
+  bool moved_before_map_ = false;  // full SLAM: scans without returns came before the first map
   ScanMatcher matcher_;
   MatchGrid match_grid_;           // full SLAM: the map as a likelihood / distance field for matching
   bool match_grid_stale_ = true;
@@ -284,6 +321,7 @@ class SlamSystem {
   LaserScan gated_;                // full SLAM: the scan as scored (beams into unmapped space dropped)
   Pose2D last_odom_end_;
   Pose2D ml_estimate_;             // full SLAM: the last most likely pose (slam_ml_estimate)
+  Pose2D ml_odom_;                 // the odometry at the scan's end ml_estimate_ was found for
   bool have_ml_estimate_ = false;           // full SLAM: the odometry at the previous scan's end
   bool have_odom_end_ = false;
   LaserScan deskewed_;             // the scan being processed, beam angles corrected (reused buffer)
@@ -293,6 +331,8 @@ class SlamSystem {
   bool have_accepted_scan_ = false;
   int64_t last_map_utime_ = 0;
   bool map_dirty_ = false;
+  int64_t last_map_publish_scan_ = 0;  // scans_processed when SLAM_MAP was last published
+  bool map_published_ = false;
   std::vector<std::string> warned_;
   SlamStats stats_;
   // Full SLAM loop closure.

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "slam/slam_system.hpp"
 
 using namespace botlab;
@@ -156,6 +158,11 @@ TEST(SlamSystem, BadModeParametersAreRejected) {
   p.pf.num_particles = 100;
   p.mode = SlamMode::kMappingOnly;
   p.map_geometry.width = 0;
+  EXPECT_NO_THROW(SlamSystem(p, {}));  // a growing map takes only the cell size from map_geometry
+  p.map_block_m = 0.01;                 // a block smaller than a cell
+  EXPECT_THROW(SlamSystem(p, {}), std::invalid_argument);
+  p.map_block_m = 5.0;
+  p.map_grows = false;                  // a fixed map needs a size
   EXPECT_THROW(SlamSystem(p, {}), std::invalid_argument);
 }
 
@@ -192,4 +199,95 @@ TEST(SlamSystem, BeamAnglesFollowTheHeadingOfThePoseStreamWithinAScan) {
   // The scan's ends sit on the line: unchanged there.
   EXPECT_NEAR(out.thetas.front(), scan.thetas.front(), 1e-6);
   EXPECT_NEAR(out.thetas.back(), scan.thetas.back(), 1e-6);
+}
+
+// Stamps far from a stream's recent ones (common/stream_clock.hpp): an outlier is counted and never the
+// reference, so the scans and poses after it are processed as before.
+TEST(SlamSystem, StampOutliersAreCountedAndLaterMessagesGoOn) {
+  Recorder rec;
+  SlamSystem s(SlamParams{}, rec.outputs());
+  const int64_t t0 = 1'700'000'000'000'000;
+  for (int k = 0; k < 10; ++k) {
+    const int64_t t = t0 + k * 200000;
+    s.on_pose(pose_msg(t), t);
+    if (k == 4) {
+      s.on_pose(pose_msg(int64_t{1} << 62, 5.0f), t);
+      s.on_lidar(scan_msg(int64_t{1} << 62, 190000), t);
+      s.on_lidar(scan_msg(t0 - 3'600'000'000, 190000), t);
+    }
+    s.on_lidar(scan_msg(t, 190000), t);
+  }
+  s.on_pose(pose_msg(t0 + 10 * 200000), t0 + 10 * 200000);
+  EXPECT_EQ(s.stats().scans_processed, 10);
+  EXPECT_EQ(s.stats().scans_stamp_outliers, 2);
+  EXPECT_EQ(s.stats().poses_stamp_outliers, 1);
+  EXPECT_EQ(s.stats().scans_out_of_order, 0);
+  for (const auto& p : rec.poses) EXPECT_LT(p.first.utime, int64_t{1} << 61);
+}
+
+TEST(SlamSystem, ARestartedStreamIsFollowed) {
+  Recorder rec;
+  SlamSystem s(SlamParams{}, rec.outputs());
+  const int64_t t0 = 1'700'000'000'000'000;
+  int64_t ev = 0;
+  for (int pass = 0; pass < 2; ++pass) {  // the same stamps twice: a replayed log
+    for (int k = 0; k < 40; ++k, ev += 200000) {  // 8 s: further back than a late message
+      s.on_pose(pose_msg(t0 + k * 200000), ev);
+      s.on_lidar(scan_msg(t0 + k * 200000, 190000), ev);
+    }
+  }
+  EXPECT_EQ(s.stats().stream_restarts, 2);  // the pose stream and the scan stream
+  // The first pass, and the second after the confirmation (a few scans).
+  EXPECT_GE(s.stats().scans_processed, 39 + 30);
+}
+
+// A live adapter that drops scans (it could not keep up) still measures the scan period between the scans
+// that arrived, so scans stamped at once keep their true spread.
+TEST(SlamSystem, DroppedScansStillMeasureTheScanPeriod) {
+  SlamSystem s(SlamParams{}, {});
+  const int64_t t0 = 1'700'000'000'000'000;
+  for (int k = 0; k < 10; ++k) {
+    const int64_t t = t0 + k * 200000;
+    s.on_pose(pose_msg(t), t);
+    lidar_t m = scan_msg(t, 0);  // stamped at once
+    if (k % 2 == 1) s.on_lidar_dropped(m, t); else s.on_lidar(m, t);
+  }
+  EXPECT_EQ(s.stats().scans_dropped_busy, 5);
+  EXPECT_NEAR(s.stats().last_scan_period_s, 0.2, 1e-9);
+}
+
+// Full SLAM with scans that have no valid beam: the pose follows odometry (never frozen), nothing is mapped.
+TEST(SlamSystem, ScansWithoutReturnsFollowOdometry) {
+  SlamParams p;
+  p.mode = SlamMode::kFullSlam;
+  p.pf.num_particles = 50;
+  Recorder rec;
+  SlamSystem s(p, rec.outputs());
+  const int64_t t0 = 1'700'000'000'000'000;
+  auto odom = [&](int64_t t, double x) {
+    odometry_t o{};
+    o.utime = t;
+    o.x = static_cast<float>(x);
+    s.on_odometry(o, t);
+  };
+  for (int k = 0; k <= 40; ++k) {
+    const int64_t t = t0 + k * 200000;
+    const double x = 0.05 * k;  // 0.25 m/s along x
+    for (int j = 0; j < 10; ++j) odom(t + j * 20000, x + 0.005 * j);
+    const float r = k < 5 ? 1.0f : std::numeric_limits<float>::quiet_NaN();
+    s.on_lidar(scan_msg(t, 190000, 36, r), t);
+  }
+  ASSERT_GE(rec.poses.size(), 35u);
+  EXPECT_GE(s.stats().scans_without_returns, 30);
+  // From the first scan without returns to the last, the pose moves as odometry did (a ring of walls 1 m
+  // around the start is all the scans with returns saw, so only the motion is compared).
+  const pose_xyt_t* first = nullptr;
+  for (const auto& p : rec.poses)
+    if (p.first.utime == t0 + 5 * 200000) first = &p.first;
+  ASSERT_NE(first, nullptr);
+  const pose_xyt_t& last = rec.poses.back().first;
+  const double odometry_moved = 0.05 * static_cast<double>(last.utime - first->utime) / 200000;
+  EXPECT_GT(odometry_moved, 1.0);
+  EXPECT_NEAR(last.x - first->x, odometry_moved, 0.03) << "the pose froze";
+  EXPECT_NEAR(last.y - first->y, 0.0, 0.03);
 }

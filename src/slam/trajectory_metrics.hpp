@@ -1,5 +1,5 @@
 #pragma once
-// Trajectory evaluation (DESIGN.md section 6), the same in every tool: the pose error at each estimate
+// Trajectory evaluation (docs/design.md section 7), the same in every tool: the pose error at each estimate
 // is the estimate against ground truth interpolated (interpolate_at) to the estimate's time, after
 // aligning the start: the whole estimate is moved by the one rigid transform that puts its first pose
 // (of those with truth) on the truth at that time. Position error in metres, heading error in radians.

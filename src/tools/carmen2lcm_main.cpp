@@ -74,7 +74,8 @@ int main(int argc, char** argv) {
 
   try {
     botlab::GzipLineReader in(in_path);
-    botlab::LogWriter out(out_path);
+    // Written to a temporary and renamed when complete: a failed import leaves no log under out_path.
+    botlab::LogWriter out(out_path, botlab::LogWriteMode::kAtomic);
     botlab::CarmenImporter importer(opt, out);
     std::string line;
     size_t shown = 0;
@@ -87,7 +88,14 @@ int main(int argc, char** argv) {
         return 1;
       }
     }
+    importer.finish();  // the scans still held (a last group sharing one stamp)
     const auto& st = importer.stats();
+    for (; shown < st.warnings.size(); ++shown) std::cerr << "carmen2lcm: " << st.warnings[shown] << "\n";
+    if (st.scans == 0) {
+      std::cerr << "carmen2lcm: " << in_path << ": no laser scans found\n";
+      return 1;
+    }
+    out.close();
     std::printf("%s: %ld lines -> %s\n", in_path.c_str(), static_cast<long>(st.lines), out_path.c_str());
     std::printf("  %s: %ld scans, %d..%d beams, %.3f s .. %.3f s\n", opt.channels.lidar.c_str(),
                 static_cast<long>(st.scans), st.min_beams, st.max_beams, st.first_utime * 1e-6,
@@ -96,14 +104,14 @@ int main(int argc, char** argv) {
                 opt.synthetic_odometry ? " (synthesised)" : "");
     if (opt.write_true_pose) std::printf("  %s: %ld\n", opt.channels.true_pose.c_str(), static_cast<long>(st.scans));
     if (opt.write_slam_pose) std::printf("  %s: %ld\n", opt.channels.slam_pose.c_str(), static_cast<long>(st.scans));
+    if (st.scans_restamped > 0)
+      std::printf("  %ld scans shared the previous scan's timestamp: kept in file order, spread between the "
+                  "surrounding distinct stamps\n",
+                  static_cast<long>(st.scans_restamped));
     std::printf("  skipped: %ld scans and %ld ODOM lines out of time order, %ld bad lines, %ld unknown lines; "
                 "%ld lines not imported\n",
                 static_cast<long>(st.scans_out_of_order), static_cast<long>(st.odom_out_of_order),
                 static_cast<long>(st.bad), static_cast<long>(st.unknown), static_cast<long>(st.ignored));
-    if (st.scans == 0) {
-      std::cerr << "carmen2lcm: " << in_path << ": no laser scans found\n";
-      return 1;
-    }
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "carmen2lcm: " << e.what() << "\n";

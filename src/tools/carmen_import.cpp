@@ -58,9 +58,9 @@ void CarmenImporter::add_line(const std::string& text, const std::string& where)
 
 void CarmenImporter::add_laser(const CarmenLaser& l, const std::string& where) {
   const int64_t utime = carmen_utime(l.time);
-  if (utime <= last_scan_utime_) {
+  if (utime < last_scan_utime_) {
     ++stats_.scans_out_of_order;
-    warn("scan-order", where + ": scan time " + std::to_string(l.time) + " s is not after the previous scan's; skipped");
+    warn("scan-order", where + ": scan time " + std::to_string(l.time) + " s is before the previous scan's; skipped");
     return;
   }
   if (l.ranges.empty()) {
@@ -68,26 +68,21 @@ void CarmenImporter::add_laser(const CarmenLaser& l, const std::string& where) {
     warn("bad", where + ": laser line without beams; skipped");
     return;
   }
-  last_scan_utime_ = utime;
-  const TimedPose truth{utime, l.laser_pose};
-  // Odometry and poses first, so a reader has them when the scan arrives.
-  if (opt_.synthetic_odometry) {
-    out_.write(opt_.channels.odometry, utime, odometry_to_msg({utime, synth_.next(l.laser_pose)}));
-    ++stats_.odometry;
-  } else if (opt_.odometry_source == CarmenOdometrySource::kLaserLines) {
-    out_.write(opt_.channels.odometry, utime, odometry_to_msg({utime, l.odom_pose}));
-    ++stats_.odometry;
+  if (utime == last_scan_utime_) {
+    // The same stamp as the scan before (a log printed with too few digits): kept, placed in time when
+    // the next distinct stamp shows the span.
+    if (stats_.scans_restamped++ == 0)
+      warn("stamp-shared", where + ": scan time " + std::to_string(l.time) +
+                               " s repeats the previous scan's; such scans are kept in file order and spread "
+                               "between the surrounding distinct stamps (the count is in the output)");
+  } else {
+    close_group(utime);
+    last_scan_utime_ = utime;
   }
-  if (opt_.write_true_pose) out_.write(opt_.channels.true_pose, utime, pose_to_msg(truth));
-  if (opt_.write_slam_pose) out_.write(opt_.channels.slam_pose, utime, pose_to_msg(truth));
-  const lidar_t scan = carmen_laser_to_lidar(l, utime, opt_.sweep_time_s, opt_.max_range_m);
-  out_.write(opt_.channels.lidar, utime, scan);
-  const int n = scan.num_ranges;
-  stats_.min_beams = stats_.scans == 0 ? n : std::min(stats_.min_beams, n);
-  stats_.max_beams = stats_.scans == 0 ? n : std::max(stats_.max_beams, n);
-  if (stats_.scans == 0) stats_.first_utime = utime;
-  stats_.last_utime = utime;
+  held_.push_back({true, l, CarmenOdom{}, utime});
+  ++group_scans_;
   ++stats_.scans;
+  if (opt_.synthetic_odometry || opt_.odometry_source == CarmenOdometrySource::kLaserLines) ++stats_.odometry;
 }
 
 void CarmenImporter::add_odom(const CarmenOdom& o, const std::string& where) {
@@ -102,8 +97,68 @@ void CarmenImporter::add_odom(const CarmenOdom& o, const std::string& where) {
     return;
   }
   last_odom_utime_ = utime;
-  out_.write(opt_.channels.odometry, utime, odometry_to_msg({utime, o.pose}));
   ++stats_.odometry;
+  // While scans are held, ODOM waits with them so that the log stays in time order.
+  if (held_.empty()) write_odom(o, utime);
+  else held_.push_back({false, CarmenLaser{}, o, utime});
+}
+
+void CarmenImporter::close_group(int64_t next_utime) {
+  if (held_.empty()) return;
+  const int64_t t0 = last_scan_utime_;
+  const int n = group_scans_;
+  double interval = 0.0;
+  if (next_utime >= 0 && next_utime > t0) {
+    interval = static_cast<double>(next_utime - t0) / n;
+    last_interval_us_ = interval;
+  } else {
+    interval = last_interval_us_ > 0.0 ? last_interval_us_ : opt_.duplicate_stamp_period_s * 1e6;
+  }
+  interval = std::max(interval, 1.0);  // distinct microseconds, even for a group denser than the clock
+  int k = 0;
+  for (Held& h : held_)
+    if (h.scan) h.utime = t0 + static_cast<int64_t>(std::llround(k++ * interval));
+  std::stable_sort(held_.begin(), held_.end(), [](const Held& a, const Held& b) { return a.utime < b.utime; });
+  for (const Held& h : held_) {
+    if (h.scan) write_scan(h.laser, h.utime);
+    else write_odom(h.odom, h.utime);
+  }
+  held_.clear();
+  group_scans_ = 0;
+}
+
+void CarmenImporter::finish() { close_group(-1); }
+
+CarmenImporter::~CarmenImporter() {
+  try {
+    finish();
+  } catch (...) {
+    // A destructor must not throw; callers that want the error call finish() themselves.
+  }
+}
+
+void CarmenImporter::write_scan(const CarmenLaser& l, int64_t utime) {
+  const TimedPose truth{utime, l.laser_pose};
+  // Odometry and poses first, so a reader has them when the scan arrives.
+  if (opt_.synthetic_odometry) {
+    out_.write(opt_.channels.odometry, utime, odometry_to_msg({utime, synth_.next(l.laser_pose)}));
+  } else if (opt_.odometry_source == CarmenOdometrySource::kLaserLines) {
+    out_.write(opt_.channels.odometry, utime, odometry_to_msg({utime, l.odom_pose}));
+  }
+  if (opt_.write_true_pose) out_.write(opt_.channels.true_pose, utime, pose_to_msg(truth));
+  if (opt_.write_slam_pose) out_.write(opt_.channels.slam_pose, utime, pose_to_msg(truth));
+  const lidar_t scan = carmen_laser_to_lidar(l, utime, opt_.sweep_time_s, opt_.max_range_m);
+  out_.write(opt_.channels.lidar, utime, scan);
+  const int n = scan.num_ranges;
+  const bool first = written_scans_++ == 0;
+  stats_.min_beams = first ? n : std::min(stats_.min_beams, n);
+  stats_.max_beams = first ? n : std::max(stats_.max_beams, n);
+  if (first) stats_.first_utime = utime;
+  stats_.last_utime = utime;
+}
+
+void CarmenImporter::write_odom(const CarmenOdom& o, int64_t utime) {
+  out_.write(opt_.channels.odometry, utime, odometry_to_msg({utime, o.pose}));
 }
 
 }  // namespace botlab

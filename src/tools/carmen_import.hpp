@@ -38,12 +38,17 @@ struct CarmenImportOptions {
   bool write_true_pose = true;
   bool write_slam_pose = true;
   int max_warnings = 10;   // per kind of problem; the rest are only counted
+  // Scans sharing one timestamp (logs printed with six significant digits) are kept in file order and
+  // spread evenly between their stamp and the next distinct one; the last group of a log, with no next
+  // stamp, takes the per-scan interval of the group before it, or this when there is none.
+  double duplicate_stamp_period_s = 0.1;
 };
 
 struct CarmenImportStats {
   int64_t lines = 0;
   int64_t scans = 0;                 // LIDAR messages written
-  int64_t scans_out_of_order = 0;    // laser lines skipped: timestamp not after the previous scan's
+  int64_t scans_out_of_order = 0;    // laser lines skipped: timestamp before the previous scan's
+  int64_t scans_restamped = 0;       // scans kept with the previous scan's timestamp: given spread times
   int64_t odometry = 0;              // ODOMETRY messages written
   int64_t odom_out_of_order = 0;     // ODOM lines skipped: timestamp not after the previous one's
   int64_t ignored = 0;               // known CARMEN lines not imported (PARAM, NEFF, comments...)
@@ -63,20 +68,43 @@ int64_t carmen_utime(double seconds);
 class CarmenImporter {
  public:
   CarmenImporter(const CarmenImportOptions& options, LogWriter& out);
-  // Imports one line; `where` ("file:line") names it in warnings.
+  // Writes what finish() has not (see there); errors are swallowed here: call finish() to see them.
+  ~CarmenImporter();
+  CarmenImporter(const CarmenImporter&) = delete;
+  CarmenImporter& operator=(const CarmenImporter&) = delete;
+  // Imports one line; `where` ("file:line") names it in warnings. Scans stamped like the one before are
+  // held until the next distinct stamp (or finish()) tells the span to spread them over; the counts in
+  // stats() include them at once.
   void add_line(const std::string& text, const std::string& where);
+  // End of input: writes the scans still held (call before closing the log).
+  void finish();
   const CarmenImportStats& stats() const { return stats_; }
 
  private:
+  struct Held {         // a line accepted but not written yet (a scan of the open stamp group, or ODOM)
+    bool scan = true;
+    CarmenLaser laser;
+    CarmenOdom odom;
+    int64_t utime = 0;  // ODOM: its own stamp; scans: assigned when the group closes
+  };
   void add_laser(const CarmenLaser& laser, const std::string& where);
   void add_odom(const CarmenOdom& odom, const std::string& where);
+  // Closes the open group of scans sharing group_utime_: spreads them over [group_utime_, next_utime)
+  // (next_utime < 0: the end of input) and writes everything held, in time order.
+  void close_group(int64_t next_utime);
+  void write_scan(const CarmenLaser& laser, int64_t utime);
+  void write_odom(const CarmenOdom& odom, int64_t utime);
   void warn(const std::string& kind, const std::string& text);
 
   CarmenImportOptions opt_;
   LogWriter& out_;
   OdometrySynthesizer synth_;
   CarmenImportStats stats_;
-  int64_t last_scan_utime_ = INT64_MIN, last_odom_utime_ = INT64_MIN;
+  int64_t last_scan_utime_ = INT64_MIN, last_odom_utime_ = INT64_MIN;  // raw stamps
+  std::vector<Held> held_;
+  int group_scans_ = 0;               // scans in the open group (stamp last_scan_utime_)
+  double last_interval_us_ = 0.0;     // per-scan interval of the last closed group
+  int64_t written_scans_ = 0;
   std::map<std::string, int> warned_;
 };
 

@@ -1,6 +1,10 @@
 #pragma once
-// Reads a text file line by line, gzip-compressed or not (zlib reads plain files transparently).
+// Reads a text file line by line, gzip-compressed or not (zlib reads plain files transparently),
+// bounded and checked as text by common/text_input.hpp's LineReader.
+#include <memory>
 #include <string>
+
+#include "common/text_input.hpp"
 
 namespace botlab {
 
@@ -14,16 +18,17 @@ class GzipLineReader {
 
   // Reads the next line (without its newline) into *line. Returns false at the end of the file.
   // Throws std::runtime_error naming the file and line on a read or decompression error (a corrupt
-  // or truncated gzip stream).
+  // or truncated gzip stream), a byte that is not text (binary data, /dev/zero), a line or an input
+  // longer than the limits.
   bool next(std::string* line);
   // Number of the line last read (1-based).
-  long line_number() const { return line_number_; }
+  long line_number() const;
   const std::string& path() const { return path_; }
 
  private:
   std::string path_;
   void* gz_ = nullptr;   // gzFile
-  long line_number_ = 0;
+  std::unique_ptr<LineReader> lines_;
 };
 
 }  // namespace botlab

@@ -10,6 +10,7 @@
 
 #include <lcmtypes/lidar_t.hpp>
 
+#include "common/lcm_decode.hpp"
 #include "tools/message_types.hpp"
 
 namespace botlab {
@@ -70,7 +71,7 @@ void LogSummarizer::add(const std::string& channel, const void* data, int len, i
 
 void LogSummarizer::add_lidar(const void* data, int len, LidarAccum* a) {
   lidar_t m;
-  if (m.decode(data, 0, len) < 0) return;
+  if (!decode_message(data, len, &m)) return;
   const int n = m.num_ranges;
   a->min_beams = a->scans == 0 ? n : std::min(a->min_beams, n);
   a->max_beams = a->scans == 0 ? n : std::max(a->max_beams, n);

@@ -1,5 +1,5 @@
 // map_compare BUILT.map TRUTH.map [--json] [--start X Y]: how well a built map matches a reference
-// (DESIGN.md section 6): map correlation over the cells known in both, coverage of the truth's free
+// (docs/design.md section 7): map correlation over the cells known in both, coverage of the truth's free
 // space reachable from the start, and the share of commonly known cells on which they disagree.
 // Maps on different grids are compared in world coordinates (each truth cell against the built map's
 // cell containing its centre).
@@ -36,7 +36,7 @@ int main(int argc, char** argv) {
   try {
     built = load_map(built_path);
     truth = load_map(truth_path);
-  } catch (const MapFileError& e) {
+  } catch (const std::exception& e) {  // MapFileError; std::bad_alloc on a machine short of memory
     std::cerr << "map_compare: " << e.what() << "\n";
     return 1;
   }

@@ -1,6 +1,7 @@
 #include "tools/message_types.hpp"
 
 #include "common/channels.hpp"
+#include "common/lcm_decode.hpp"
 
 #include <lcmtypes/exploration_status_t.hpp>
 #include <lcmtypes/lidar_t.hpp>
@@ -20,9 +21,11 @@ namespace {
 
 template <class Msg>
 MessageTypeInfo info() {
+  // The checked decoder (common/lcm_decode.hpp): a corrupt array length is a mismatch, not an
+  // allocation of gigabytes.
   return {Msg::getTypeName(), Msg::getHash(), [](const void* data, int len) {
             Msg m;
-            return m.decode(data, 0, len) == len;
+            return decode_message(data, len, &m) && m.getEncodedSize() == len;
           }};
 }
 

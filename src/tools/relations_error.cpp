@@ -2,9 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <new>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+
+#include "common/text_input.hpp"
 
 namespace botlab {
 
@@ -38,11 +41,15 @@ std::vector<Relation> parse_relations(const std::string& text, const std::string
 }
 
 std::vector<Relation> read_relations(const std::string& path) {
-  std::ifstream f(path);
-  if (!f) throw std::runtime_error(path + ": cannot open relations file");
-  std::stringstream buf;
-  buf << f.rdbuf();
-  return parse_relations(buf.str(), path);
+  TextLimits limits;  // a relations file is a line per relation
+  limits.max_total_bytes = int64_t{256} << 20;
+  try {
+    return parse_relations(read_text_file(path, limits), path);
+  } catch (const TextInputError& e) {  // its message names the file (and line)
+    throw std::runtime_error(e.what());
+  } catch (const std::bad_alloc&) {
+    throw std::runtime_error(path + ": out of memory reading it");
+  }
 }
 
 bool trajectory_pose_at(const std::vector<TimedPose>& traj, int64_t t, const RelationsErrorParams& params,

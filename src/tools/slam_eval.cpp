@@ -1,4 +1,4 @@
-// slam_eval: scores a slam_main output directory against a log's ground truth (DESIGN.md section 6).
+// slam_eval: scores a slam_main output directory against a log's ground truth (docs/design.md section 7).
 //   slam_eval DIR --log IN.log [--truth-map TRUTH.map] [--json] [--truth-time-offset S|auto]
 //             [--truth-restamp] [--truth-follow-drift] [--best-fit]
 // Reads DIR/trajectory.tum (one pose per scan at the scan's end time) and DIR/map.map; from the log,

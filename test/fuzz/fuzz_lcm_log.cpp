@@ -1,6 +1,8 @@
 // libFuzzer target: LogReader on a file of arbitrary bytes, with typed handlers on the botlab channels
-// (their entry checks run on whatever decodes). It must end (no loop), never crash, and keep its stats
-// consistent with the file size.
+// (their entry checks run on whatever decodes). It must refuse bytes that hold no event near the start
+// as not a log, end (no loop), never crash, and keep its stats consistent with the file size.
+#include <memory>
+#include <stdexcept>
 #include <string>
 
 #include <lcmtypes/odometry_t.hpp>
@@ -11,7 +13,16 @@
 #include "fuzz_support.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  botlab::LogReader reader(botlab::fuzz::write_scratch_file(data, size, ".log"));
+  const std::string path = botlab::fuzz::write_scratch_file(data, size, ".log");
+  std::unique_ptr<botlab::LogReader> opened;
+  try {
+    opened = std::make_unique<botlab::LogReader>(path);
+  } catch (const std::runtime_error& e) {
+    // Bytes with no possible event near the start are refused as not a log, by name.
+    FUZZ_CHECK(std::string(e.what()).find("not an LCM log") != std::string::npos);
+    return 0;
+  }
+  botlab::LogReader& reader = *opened;
   reader.set_warning_sink([](const std::string& w) { FUZZ_CHECK(!w.empty()); });
   int64_t raw_bytes = 0;
   reader.on_any([&](const std::string& channel, const void* bytes, int len, int64_t) {

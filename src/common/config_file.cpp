@@ -1,0 +1,119 @@
+#include "common/config_file.hpp"
+
+#include <iostream>
+#include <map>
+#include <sstream>
+
+#include <CLI/CLI.hpp>
+#include <yaml-cpp/yaml.h>
+
+#include "common/text_input.hpp"
+
+namespace botlab {
+namespace {
+
+constexpr int64_t kMaxConfigBytes = int64_t{1} << 20;  // a configuration is a page of text, not data
+
+std::string where(const std::string& source, const YAML::Mark& m) {
+  return source + ":" + std::to_string(m.line + 1) + ": ";
+}
+
+// Walks nested mappings down to scalars, setting each dotted key; collects every error.
+void apply_node(const YAML::Node& node, const std::string& prefix, const std::string& source, ParamSchema& schema,
+                std::vector<std::string>* errors) {
+  for (const auto& kv : node) {
+    const std::string name = kv.first.IsScalar() ? kv.first.Scalar() : "";
+    if (name.empty()) {
+      errors->push_back(where(source, kv.first.Mark()) + "a key must be a name");
+      continue;
+    }
+    const std::string key = prefix.empty() ? name : prefix + "." + name;
+    const YAML::Node& value = kv.second;
+    if (value.IsMap()) {
+      apply_node(value, key, source, schema, errors);
+    } else if (value.IsScalar()) {
+      const std::string err = schema.set(key, value.Scalar());
+      if (!err.empty()) errors->push_back(where(source, kv.first.Mark()) + err);
+    } else {
+      errors->push_back(where(source, kv.first.Mark()) + "'" + key + "': expected a value or a mapping");
+    }
+  }
+}
+
+// Groups keys by their first dotted component so the file nests as it reads.
+void write_entries(std::ostringstream& out, const ParamSchema& schema) {
+  std::map<std::string, std::vector<const ParamSchema::Entry*>> groups;
+  std::vector<std::string> order;
+  for (const auto& e : schema.entries()) {
+    const auto dot = e.key.find('.');
+    const std::string group = dot == std::string::npos ? "" : e.key.substr(0, dot);
+    if (groups.find(group) == groups.end()) order.push_back(group);
+    groups[group].push_back(&e);
+  }
+  for (const auto& g : order) {
+    const std::string indent = g.empty() ? "" : "  ";
+    if (!g.empty()) out << g << ":\n";
+    for (const auto* e : groups[g]) {
+      const std::string leaf = g.empty() ? e->key : e->key.substr(g.size() + 1);
+      std::string value = ParamSchema::value_text(*e);
+      if (std::holds_alternative<std::string*>(e->field)) value = "\"" + value + "\"";
+      out << indent << leaf << ": " << value << "  # " << e->doc << " (" << ParamSchema::type_name(*e) << ")\n";
+    }
+  }
+}
+
+}  // namespace
+
+void apply_config_text(const std::string& text, const std::string& source, ParamSchema& schema) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(where(source, e.mark) + "not YAML: " + e.msg);
+  }
+  if (root.IsNull()) return;  // an empty file keeps every default
+  if (!root.IsMap()) throw ConfigError(source + ": a configuration is a mapping of keys to values");
+  std::vector<std::string> errors;
+  try {
+    apply_node(root, "", source, schema, &errors);
+  } catch (const YAML::Exception& e) {
+    errors.push_back(where(source, e.mark) + e.msg);
+  }
+  if (errors.empty()) return;
+  std::string all;
+  for (const auto& e : errors) all += (all.empty() ? "" : "\n") + e;
+  throw ConfigError(all);
+}
+
+void apply_config_file(const std::string& path, ParamSchema& schema) {
+  std::string text;
+  try {
+    TextLimits limits;
+    limits.max_total_bytes = kMaxConfigBytes;
+    text = read_text_file(path, limits);
+  } catch (const std::exception& e) {
+    throw ConfigError(std::string("configuration ") + e.what());
+  }
+  apply_config_text(text, path, schema);
+}
+
+std::string config_text(const ParamSchema& schema, const std::string& program) {
+  std::ostringstream out;
+  out << "# " << program << " --config FILE: every key with its value; a key left out keeps its default\n";
+  write_entries(out, schema);
+  return out.str();
+}
+
+void ConfigFlags::add_to(CLI::App& app) {
+  app.add_option("--config", path, "YAML configuration file (see --print-config for every key)")
+      ->check(CLI::ExistingFile);
+  app.add_flag("--print-config", print, "print the effective configuration (every key and default) and exit");
+}
+
+bool ConfigFlags::apply(ParamSchema& schema, const std::string& program) const {
+  if (!path.empty()) apply_config_file(path, schema);
+  if (print) std::cout << config_text(schema, program);
+  return print;
+}
+
+}  // namespace botlab
