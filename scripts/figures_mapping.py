@@ -134,8 +134,8 @@ def main():
         run([b["carmen2lcm"], carmen, ilog])
         d = os.path.join(work, "intel")
         # The lab is ~35 m across: a 70 m map; SICK ranges up to ~50 m are returns, used up to 25 m.
-        s = build_map(b, ilog, d, ["--map-width", "70", "--map-height", "70", "--lidar-max-range", "50",
-                                   "--max-range", "25", "--map-every", "0"])
+        s = build_map(b, ilog, d, ["--map-width", "70", "--map-height", "70", "--set", "scan.max_range_m=50",
+                                   "--set", "mapping.max_range_m=25", "--set", "map.every_n_scans=0"])
         cells, geo = load_map(os.path.join(d, "map.map"))
         fig, ax = plt.subplots(figsize=(9, 9))
         # 906 scans 0.55 m apart: most cells are seen a few times, so the grey scale is stretched 4x.

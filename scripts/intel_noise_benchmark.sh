@@ -7,7 +7,7 @@
 #      target: RMSE at least 5x smaller than odometry's;
 #  (2) Monte Carlo localization (slam_main --localization-only) in the map built from the corrected
 #      poses (slam_main --mapping-only --pose-channel TRUE_POSE); target: mean position error <= 10 cm;
-#  (3) with INTEL_PF_SLAM=1 also the particle-filter full SLAM of slam_main (--refine), for comparison.
+#  (3) with INTEL_PF_SLAM=1 also the particle-filter full SLAM of slam_main (slam.refine), for comparison.
 # Usage: scripts/intel_noise_benchmark.sh [BUILD_DIR (default build)] [WORK_DIR (default out/intel_noise)]
 set -euo pipefail
 ROOT="$(cd "$(dirname "$0")/.." && pwd)"
@@ -45,11 +45,13 @@ SEEDS=(1 2 3)
 #    misses such steps and 2 of 3 high-noise seeds diverge; 0.2 covers them;
 #  - 3000 particles: the wider cloud needs more particles to keep the estimate within 10 cm (1000: one
 #    high-noise seed at 27 cm mean).
-LOC=(--map-width 80 --map-height 80 --map-resolution 0.1 --sigma-hit 0.1
-     --alpha1 0.2 --alpha2 0.2 --alpha3 0.2 --alpha4 0.2 --num-particles 3000 --particles-every 0 --no-progress -q)
+LOC=(--map-width 80 --map-height 80 --map-resolution 0.1 --set filter.sensor.sigma_hit_m=0.1
+     --set filter.action.alpha1=0.2 --set filter.action.alpha2=0.2 --set filter.action.alpha3=0.2
+     --set filter.action.alpha4=0.2 --num-particles 3000 --set particles_every_n_scans=0 --no-progress -q)
 # Particle-filter SLAM settings (section 3 only), as the earlier benchmark ran it.
-PF=(--map-width 80 --map-height 80 --map-resolution 0.1 --sigma-hit 0.1 --alpha1 0.05 --alpha2 0.05
-    --alpha3 0.05 --alpha4 0.05 --particles-every 0 --no-progress -q --refine)
+PF=(--map-width 80 --map-height 80 --map-resolution 0.1 --set filter.sensor.sigma_hit_m=0.1
+    --set filter.action.alpha1=0.05 --set filter.action.alpha2=0.05 --set filter.action.alpha3=0.05
+    --set filter.action.alpha4=0.05 --set particles_every_n_scans=0 --no-progress -q --set slam.refine=true)
 
 # score LABEL DIR LOG TARGET: one table row from slam_eval --json; TARGET is "ratio" or "mean10".
 score() {
@@ -100,7 +102,7 @@ for LEVEL in "${LEVELS[@]}"; do
 done
 
 if [[ "${INTEL_PF_SLAM:-0}" == 1 ]]; then
-  echo "== (3) particle-filter full SLAM (slam_main --refine), for comparison (target as in 1)"
+  echo "== (3) particle-filter full SLAM (slam_main, slam.refine), for comparison (target as in 1)"
   for LEVEL in "${LEVELS[@]}"; do
     for SEED in "${SEEDS[@]}"; do
       N="${LEVEL%%:*}_$SEED"

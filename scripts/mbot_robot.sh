@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
-# Robot side of the Mbot setup (issue 7 item 9): sensors and motor driver, slam_main and motion_controller on
+# Robot side of the Mbot setup: sensors and motor driver, slam_main and motion_controller on
 # the robot; the laptop runs scripts/mbot_laptop.sh (motion_planner, botgui).
 #
 #   scripts/mbot_robot.sh [--lcm-url URL] [--build DIR] [--mapping-only] [--map FILE.map] [--pose-time-offset S]
-#                         [--behind-weight W] [--lidar-port DEV] [--lidar-mode scan|express|auto]
+#                         [--slam-config FILE] [--lidar-port DEV] [--lidar-mode scan|express|auto]
 #
 # --lcm-url: default udpm://239.255.76.67:7667?ttl=0 (this host only). Robot and laptop on ONE network:
 #   pass a URL whose ttl is 1 yourself (on both sides; see the README). Across networks
@@ -11,9 +11,8 @@
 # --map FILE.map: localization only on a known map instead of full SLAM.
 # --pose-time-offset: the controller's offset of SLAM_POSE times (default 0.2 s: a real lidar driver stamps
 #   the scan's start while SLAM estimates the pose at its end; 0 for drivers that stamp the end, as mbot_sim).
-# --behind-weight: slam_main's sensor-model weight of end points behind a mapped wall's surface (default 0.1 here,
-#   1 in slam_main). The real Mbot's lidar reads long near walls: on the real log full SLAM scores 6.4-6.6 cm
-#   RMSE at 0.1 and 9.5-10.7 cm at 1 (scripts/real_data_benchmark.sh); the simulator's exact lidar wants 1.
+# --slam-config: slam_main's configuration (default config/slam_main_mbot.yaml, the real robot's setting: the
+#   Mbot's lidar reads long near walls, so end points behind a mapped wall are scored leniently).
 #
 # Lidar: this script starts build/bin/rplidar_driver on --lidar-port (default /dev/ttyUSB0, the RPLIDAR A1's
 #   USB adapter; --lidar-mode scan|express|auto, default auto) unless LIDAR_DRIVER_CMD gives another command line.
@@ -25,7 +24,7 @@
 set -u
 here="$(cd "$(dirname "$0")/.." && pwd)"
 url="udpm://239.255.76.67:7667?ttl=0"; build="${BOTLAB_BUILD:-$here/build}"; slam_args=(); offset=0.2
-behind=0.1
+slam_config="$here/config/slam_main_mbot.yaml"
 lidar_port=/dev/ttyUSB0; lidar_mode=auto
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -34,7 +33,7 @@ while [ $# -gt 0 ]; do
     --mapping-only) slam_args+=(--mapping-only); shift ;;
     --map) slam_args+=(--localization-only "$2"); shift 2 ;;
     --pose-time-offset) offset="$2"; shift 2 ;;
-    --behind-weight) behind="$2"; shift 2 ;;
+    --slam-config) slam_config="$2"; shift 2 ;;
     --lidar-port) lidar_port="$2"; shift 2 ;;
     --lidar-mode) lidar_mode="$2"; shift 2 ;;
     -h|--help) sed -n 2,24p "$0"; exit 0 ;;
@@ -49,7 +48,7 @@ if [ -n "${LIDAR_DRIVER_CMD:-}" ]; then bash -c "$LIDAR_DRIVER_CMD" & pids+=($!)
   "$build/bin/rplidar_driver" --port "$lidar_port" --mode "$lidar_mode" --lcm-url "$url" & pids+=($!); fi
 if [ -n "${MBOT_DRIVER_CMD:-}" ]; then bash -c "$MBOT_DRIVER_CMD" & pids+=($!); else
   echo "mbot_robot.sh: no motor/odometry driver (set MBOT_DRIVER_CMD): this project ships none" >&2; fi
-"$build/bin/slam_main" --lcm-url "$url" --behind-weight "$behind" "${slam_args[@]}" & pids+=($!)
+"$build/bin/slam_main" --lcm-url "$url" --config "$slam_config" "${slam_args[@]}" & pids+=($!)
 "$build/bin/motion_controller" --lcm-url "$url" --pose-time-offset "$offset" & pids+=($!)
 echo "mbot_robot.sh: slam_main + motion_controller on $url; Ctrl-C to stop"
 wait

@@ -6,7 +6,7 @@
 #      figure), and as separate rows with the truth corrected from the motion alone (slam_eval): read at
 #      its lag measured against ODOMETRY (and the gyro), re-stamped at its constant frame rate, and its
 #      lag followed in 3 s windows; each start aligned and least-squares aligned (evo_ape -a).
-#      Then seeds 1-5 of the variants tried (scan stamp convention, --refine, mapping after motion,
+#      Then seeds 1-5 of the variants tried (scan stamp convention, slam.refine, mapping after motion,
 #      model parameters, particles).
 #  (b) the corrected Intel Research Lab log (CARMEN) imported with carmen2lcm --odom-noise at two noise
 #      levels x three seeds: graph SLAM against the corrected poses (TRUE_POSE) next to odometry's error,
@@ -89,28 +89,28 @@ if [[ -f "$MLOG" && -f "$MMAP" ]]; then
   # Default settings throughout: slam_main detects from the log that LIDAR's utime marks the END of each
   # revolution (--scan-start-offset auto) and spreads the beams over the period before it.
   "$SLAM" --localization-only "$MMAP" --log "$MLOG" --out "$WORK/mbot_loc" --no-progress
-  # Full SLAM with the real-robot setting of scripts/mbot_robot.sh: --behind-weight 0.1 (this lidar reads long
+  # Full SLAM with the real-robot setting of scripts/mbot_robot.sh, config/slam_main_mbot.yaml (this lidar reads long
   # near walls; slam_main's symmetric default of 1 suits the simulator's exact lidar, rows below).
-  REAL=(--behind-weight 0.1)
+  REAL=(--config "$ROOT/config/slam_main_mbot.yaml")
   "$SLAM" --log "$MLOG" --out "$WORK/mbot_slam" --no-progress -q "${REAL[@]}"
   "$EVAL" "$WORK/mbot_loc" --log "$MLOG" --truth-time-offset auto --truth-restamp --truth-follow-drift | grep '^#'
   row_a "localization on the course map (default seed; issue 4 target: mean <= 5 cm)" "$WORK/mbot_loc"
-  row_a "full SLAM from scratch, --behind-weight 0.1 (default seed; issue 5 target: RMSE <= 5 cm)" "$WORK/mbot_slam"
+  row_a "full SLAM from scratch, config/slam_main_mbot.yaml (default seed; issue 5 target: RMSE <= 5 cm)" "$WORK/mbot_slam"
   # The baseline on the same run: the SLAM the robot itself ran when the log was recorded (its SLAM_POSE).
   mkdir -p "$WORK/mbot_recorded"
   "$L2T" "$MLOG" "$WORK/mbot_recorded/trajectory.tum" --channel SLAM_POSE
   row_a "the robot's own SLAM_POSE, recorded in the log (baseline)" "$WORK/mbot_recorded"
   seeds_a "localization, default" --localization-only "$MMAP"
   seeds_a "localization, scans as if stamped at the start" --localization-only "$MMAP" --scan-start-offset 0
-  seeds_a "full SLAM, --behind-weight 0.1 (mbot_robot.sh)" "${REAL[@]}"
+  seeds_a "full SLAM, config/slam_main_mbot.yaml (mbot_robot.sh)" "${REAL[@]}"
   seeds_a "full SLAM, slam_main default (behind weight 1)"
-  seeds_a "full SLAM, --behind-weight 0.25" --behind-weight 0.25
-  seeds_a "full SLAM, --behind-weight 0 (before the fix)" --behind-weight 0
+  seeds_a "full SLAM, behind weight 0.25" --set filter.sensor.behind_weight=0.25
+  seeds_a "full SLAM, behind weight 0 (before the fix)" --set filter.sensor.behind_weight=0
   seeds_a "full SLAM, 0.1, scans as if stamped at the start" "${REAL[@]}" --scan-start-offset 0
-  seeds_a "full SLAM, 0.1, --refine" "${REAL[@]}" --refine
-  seeds_a "full SLAM, 0.1, map after 10 cm / 0.1 rad of motion" "${REAL[@]}" --slam-map-min-trans 0.1 --slam-map-min-rot 0.1
+  seeds_a "full SLAM, 0.1, slam.refine" "${REAL[@]}" --set slam.refine=true
+  seeds_a "full SLAM, 0.1, map after 10 cm / 0.1 rad of motion" "${REAL[@]}" --set slam.map_min_trans_m=0.1 --set slam.map_min_rot_rad=0.1
   seeds_a "full SLAM, 0.1, 1000 particles" "${REAL[@]}" --num-particles 1000
-  seeds_a "full SLAM, 0.1, --loop-closure" "${REAL[@]}" --loop-closure
+  seeds_a "full SLAM, 0.1, loop closure" "${REAL[@]}" --set loop.enabled=true
 else
   echo "== (a) skipped: no $MLOG"
 fi

@@ -181,7 +181,7 @@ std::vector<TimedPose> run_real(SlamMode mode, const std::string& out, const std
   if (mode == SlamMode::kFullSlam) p.pf.num_particles = 300;  // slam_main's full-SLAM default
   // This lidar reads the near wall ~0.2 m long after a 1 m drive toward it (SensorModelParams::
   // behind_weight): full SLAM needs the tolerant inside response (RMSE 4.35 cm lag-followed; 9.8 cm with
-  // the simulator's symmetric default). slam_main --behind-weight 0.1.
+  // the simulator's symmetric default). config/slam_main_mbot.yaml.
   if (mode == SlamMode::kFullSlam) p.pf.sensor.behind_weight = 0.1;
   if (!map.empty()) p.localization_map = load_map(map);
   const RealLog log = read_real_log(shared_path(kRealLog));

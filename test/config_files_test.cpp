@@ -2,6 +2,7 @@
 // (so the documented defaults never drift from the code), and a bad file is refused naming file, line and key.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -14,7 +15,7 @@ namespace {
 
 using botlab_test::read_file;
 
-const char* kPrograms[] = {"motion_controller", "motion_planner"};
+const char* kPrograms[] = {"motion_controller", "motion_planner", "slam_main"};
 
 TEST(ConfigFiles, ShippedFilesAreThePrintedDefaults) {
   for (const std::string program : kPrograms) {
@@ -37,6 +38,8 @@ TEST(ConfigFiles, AProgramLoadsItsShippedFileAndRefusesABadOne) {
       {"motion_controller", "max_v: 0.3\nmax_vv: 1\nmax_w: -2\n", {":2: unknown key 'max_vv'", ":3: 'max_w'"}},
       {"motion_planner", "astar:\n  robot_radius_m: -0.1\n  radius: 2\ngoal_tolerance_m: x\n",
        {":2: 'astar.robot_radius_m'", ":3: unknown key 'astar.radius'", ":4: 'goal_tolerance_m'"}},
+      {"slam_main", "filter:\n  sensor:\n    sigma_hit_m: 0\n  particles: 5\nloop:\n  edges: maybe\n",
+       {":3: 'filter.sensor.sigma_hit_m'", ":4: unknown key 'filter.particles'", ":6: 'loop.edges'"}},
   };
   ASSERT_EQ(cases.size(), std::size(kPrograms));
   for (const auto& c : cases) {
@@ -54,6 +57,36 @@ TEST(ConfigFiles, AProgramLoadsItsShippedFileAndRefusesABadOne) {
     EXPECT_EQ(r.status, 2) << r.output;
     for (const auto& e : c.errors) EXPECT_NE(r.output.find(bad + e), std::string::npos) << e << "\n" << r.output;
   }
+}
+
+// The real robot's partial file (scripts/mbot_robot.sh) loads and changes only what it names.
+TEST(ConfigFiles, TheMbotFileChangesOnlyTheBehindWeight) {
+  const std::string exe = botlab_test::bin_path("slam_main");
+  const auto defaults = botlab_test::run_command(exe + " --print-config", false);
+  const auto mbot = botlab_test::run_command(
+      exe + " --config " + std::string(BOTLAB_SOURCE_DIR) + "/config/slam_main_mbot.yaml --print-config", false);
+  ASSERT_EQ(mbot.status, 0) << mbot.output;
+  const auto diff = [](const std::string& a, const std::string& b) {
+    std::istringstream sa(a), sb(b);
+    std::string la, lb, out;
+    while (std::getline(sa, la) && std::getline(sb, lb))
+      if (la != lb) out += lb + "\n";
+    return out;
+  };
+  const std::string changed = diff(defaults.output, mbot.output);
+  EXPECT_NE(changed.find("behind_weight: 0.1"), std::string::npos) << changed;
+  EXPECT_EQ(std::count(changed.begin(), changed.end(), '\n'), 1) << changed;
+}
+
+// --set overrides one key after the file, and names a bad one.
+TEST(ConfigFiles, SetOverridesAKeyAndNamesABadOne) {
+  const std::string exe = botlab_test::bin_path("slam_main");
+  const auto r = botlab_test::run_command(exe + " --set map.block_m=7.5 --print-config", false);
+  ASSERT_EQ(r.status, 0);
+  EXPECT_NE(r.output.find("block_m: 7.5"), std::string::npos);
+  const auto bad = botlab_test::run_command(exe + " --set map.blocks=2");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.output.find("--set map.blocks=2: unknown key 'map.blocks'"), std::string::npos) << bad.output;
 }
 
 }  // namespace

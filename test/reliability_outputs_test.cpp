@@ -88,7 +88,7 @@ void expect_consistent_set(const std::string& dir) {
 // map or the whole new one, never half a file. The old writer streamed into map.map itself.
 TEST(Outputs, AKillWhileWritingTheMapLeavesNoHalfFile) {
   const std::string d = scratch("kill_map");
-  const std::vector<std::string> big = {"--mapping-only", "--pose-channel", "TRUE_POSE", "--map-every", "0",
+  const std::vector<std::string> big = {"--mapping-only", "--pose-channel", "TRUE_POSE", "--set", "map.every_n_scans=0",
                                         "--map-width", "200", "--map-height", "200"};
   int killed_while_writing = 0;
   for (int attempt = 0; attempt < 3; ++attempt) {

@@ -40,26 +40,47 @@ void apply_node(const YAML::Node& node, const std::string& prefix, const std::st
   }
 }
 
-// Groups keys by their first dotted component so the file nests as it reads.
-void write_entries(std::ostringstream& out, const ParamSchema& schema) {
-  std::map<std::string, std::vector<const ParamSchema::Entry*>> groups;
-  std::vector<std::string> order;
-  for (const auto& e : schema.entries()) {
-    const auto dot = e.key.find('.');
-    const std::string group = dot == std::string::npos ? "" : e.key.substr(0, dot);
-    if (groups.find(group) == groups.end()) order.push_back(group);
-    groups[group].push_back(&e);
+// The keys as a tree of mappings, children in the order the schema first names them, so the file nests
+// as the dotted keys do and a group never appears twice.
+struct KeyNode {
+  std::string name;
+  const ParamSchema::Entry* entry = nullptr;  // a leaf
+  std::vector<KeyNode> children;
+  KeyNode& child(const std::string& n) {
+    for (auto& c : children)
+      if (c.name == n && c.entry == nullptr) return c;
+    children.push_back({n, nullptr, {}});
+    return children.back();
   }
-  for (const auto& g : order) {
-    const std::string indent = g.empty() ? "" : "  ";
-    if (!g.empty()) out << g << ":\n";
-    for (const auto* e : groups[g]) {
-      const std::string leaf = g.empty() ? e->key : e->key.substr(g.size() + 1);
-      std::string value = ParamSchema::value_text(*e);
-      if (std::holds_alternative<std::string*>(e->field)) value = "\"" + value + "\"";
-      out << indent << leaf << ": " << value << "  # " << e->doc << " (" << ParamSchema::type_name(*e) << ")\n";
+};
+
+void write_node(std::ostringstream& out, const KeyNode& node, int depth) {
+  const std::string indent(2 * depth, ' ');
+  for (const auto& c : node.children) {
+    if (c.entry == nullptr) {
+      out << indent << c.name << ":\n";
+      write_node(out, c, depth + 1);
+      continue;
     }
+    std::string value = ParamSchema::value_text(*c.entry);
+    if (std::holds_alternative<std::string*>(c.entry->field)) value = "\"" + value + "\"";
+    out << indent << c.name << ": " << value << "  # " << c.entry->doc << " (" << ParamSchema::type_name(*c.entry)
+        << ")\n";
   }
+}
+
+void write_entries(std::ostringstream& out, const ParamSchema& schema) {
+  KeyNode root;
+  for (const auto& e : schema.entries()) {
+    KeyNode* node = &root;
+    std::size_t start = 0, dot;
+    while ((dot = e.key.find('.', start)) != std::string::npos) {
+      node = &node->child(e.key.substr(start, dot - start));
+      start = dot + 1;
+    }
+    node->children.push_back({e.key.substr(start), &e, {}});
+  }
+  write_node(out, root, 0);
 }
 
 }  // namespace
@@ -108,10 +129,17 @@ void ConfigFlags::add_to(CLI::App& app) {
   app.add_option("--config", path, "YAML configuration file (see --print-config for every key)")
       ->check(CLI::ExistingFile);
   app.add_flag("--print-config", print, "print the effective configuration (every key and default) and exit");
+  app.add_option("--set", sets, "KEY=VALUE: set one configuration key after --config (repeatable)")
+      ->type_name("KEY=VALUE");
 }
 
 bool ConfigFlags::apply(ParamSchema& schema, const std::string& program) const {
   if (!path.empty()) apply_config_file(path, schema);
+  for (const auto& s : sets) {
+    const auto eq = s.find('=');
+    const std::string err = eq == std::string::npos ? "expected KEY=VALUE" : schema.set(s.substr(0, eq), s.substr(eq + 1));
+    if (!err.empty()) throw ConfigError("--set " + s + ": " + err);
+  }
   if (print) std::cout << config_text(schema, program);
   return print;
 }

@@ -5,6 +5,7 @@
 // every key, so `--print-config > my.yaml` gives a complete file to edit.
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "common/param_schema.hpp"
 
@@ -27,11 +28,12 @@ void apply_config_file(const std::string& path, ParamSchema& schema);
 // The configuration as YAML: every key with its value, a comment with its doc, type and range.
 std::string config_text(const ParamSchema& schema, const std::string& program);
 
-// --config FILE and --print-config on a command line. After parsing, apply(schema) loads the file and, with
+// --config FILE, --set KEY=VALUE and --print-config on a command line. After parsing, apply(schema) loads the file and, with
 // --print-config, prints the effective configuration; it returns true when the program should exit (printed).
 struct ConfigFlags {
   std::string path;
   bool print = false;
+  std::vector<std::string> sets;  // --set KEY=VALUE, applied after the file
   void add_to(CLI::App& app);
   // Throws ConfigError. `program` heads the printed file.
   bool apply(ParamSchema& schema, const std::string& program) const;

@@ -45,6 +45,16 @@ bool parse_int(const std::string& text, int* out) {
   return true;
 }
 
+bool parse_int64(const std::string& text, int64_t* out) {
+  if (text.empty()) return false;
+  errno = 0;
+  char* end = nullptr;
+  const long long v = std::strtoll(text.c_str(), &end, 10);
+  if (end != text.c_str() + text.size() || errno == ERANGE) return false;
+  *out = static_cast<int64_t>(v);
+  return true;
+}
+
 bool parse_bool(const std::string& text, bool* out) {
   if (text == "true" || text == "True" || text == "TRUE") return *out = true, true;
   if (text == "false" || text == "False" || text == "FALSE") return *out = false, true;
@@ -68,7 +78,13 @@ ParamSchema& ParamSchema::push(Entry e) {
 ParamSchema& ParamSchema::add(const std::string& key, double* field, const std::string& doc, ParamRange range) {
   return push({key, field, doc, range, {}});
 }
+ParamSchema& ParamSchema::add(const std::string& key, float* field, const std::string& doc, ParamRange range) {
+  return push({key, field, doc, range, {}});
+}
 ParamSchema& ParamSchema::add(const std::string& key, int* field, const std::string& doc, ParamRange range) {
+  return push({key, field, doc, range, {}});
+}
+ParamSchema& ParamSchema::add(const std::string& key, int64_t* field, const std::string& doc, ParamRange range) {
   return push({key, field, doc, range, {}});
 }
 ParamSchema& ParamSchema::add(const std::string& key, bool* field, const std::string& doc) {
@@ -102,11 +118,21 @@ std::string ParamSchema::set(const std::string& key, const std::string& text) {
     if (!parse_double(text, &v)) return bad + "a number";
     if (!in_range(v, e->range)) return "'" + key + "': " + text + " is outside " + range_text(e->range);
     **d = v;
+  } else if (auto* fl = std::get_if<float*>(&e->field)) {
+    double v = 0.0;
+    if (!parse_double(text, &v) || std::fabs(v) > std::numeric_limits<float>::max()) return bad + "a number";
+    if (!in_range(v, e->range)) return "'" + key + "': " + text + " is outside " + range_text(e->range);
+    **fl = static_cast<float>(v);
   } else if (auto* i = std::get_if<int*>(&e->field)) {
     int v = 0;
     if (!parse_int(text, &v)) return bad + "a whole number";
     if (!in_range(v, e->range)) return "'" + key + "': " + text + " is outside " + range_text(e->range);
     **i = v;
+  } else if (auto* l = std::get_if<int64_t*>(&e->field)) {
+    int64_t v = 0;
+    if (!parse_int64(text, &v)) return bad + "a whole number";
+    if (!in_range(static_cast<double>(v), e->range)) return "'" + key + "': " + text + " is outside " + range_text(e->range);
+    **l = v;
   } else if (auto* b = std::get_if<bool*>(&e->field)) {
     bool v = false;
     if (!parse_bool(text, &v)) return bad + "true or false";
@@ -125,7 +151,9 @@ std::string ParamSchema::check() const {
   for (const auto& e : entries_) {
     double v = 0.0;
     if (auto* d = std::get_if<double*>(&e.field)) v = **d;
+    else if (auto* fl = std::get_if<float*>(&e.field)) v = **fl;
     else if (auto* i = std::get_if<int*>(&e.field)) v = **i;
+    else if (auto* l = std::get_if<int64_t*>(&e.field)) v = static_cast<double>(**l);
     else continue;
     if (!in_range(v, e.range))
       errors += (errors.empty() ? "" : "; ") + ("'" + e.key + "': " + value_text(e) + " is outside " +
@@ -145,14 +173,25 @@ std::string ParamSchema::value_text(const Entry& e) {
     }
     return s.str();
   }
+  if (auto* fl = std::get_if<float*>(&e.field)) {
+    std::ostringstream s;
+    s << std::setprecision(std::numeric_limits<float>::max_digits10 - 1) << **fl;
+    double back = 0.0;
+    if (!parse_double(s.str(), &back) || static_cast<float>(back) != **fl) {
+      s.str("");
+      s << std::setprecision(std::numeric_limits<float>::max_digits10) << **fl;
+    }
+    return s.str();
+  }
   if (auto* i = std::get_if<int*>(&e.field)) return std::to_string(**i);
+  if (auto* l = std::get_if<int64_t*>(&e.field)) return std::to_string(**l);
   if (auto* b = std::get_if<bool*>(&e.field)) return **b ? "true" : "false";
   return *std::get<std::string*>(e.field);
 }
 
 std::string ParamSchema::type_name(const Entry& e) {
-  if (std::holds_alternative<double*>(e.field)) return "number";
-  if (std::holds_alternative<int*>(e.field)) return "whole number";
+  if (std::holds_alternative<double*>(e.field) || std::holds_alternative<float*>(e.field)) return "number";
+  if (std::holds_alternative<int*>(e.field) || std::holds_alternative<int64_t*>(e.field)) return "whole number";
   if (std::holds_alternative<bool*>(e.field)) return "true/false";
   return e.choices.empty() ? "text" : "one of: " + join(e.choices);
 }

@@ -2,6 +2,7 @@
 // A parameter struct described by name: each field bound to a dotted key ("control.max_v"), with its doc line
 // and its valid range, beside the struct it describes (as Cartographer validates options beside the class).
 // The schema is format-free: common/config_file.hpp reads and writes it as YAML, and nothing here touches a file.
+#include <cstdint>
 #include <limits>
 #include <string>
 #include <variant>
@@ -21,7 +22,7 @@ inline ParamRange between(double lo, double hi) { return {lo, hi, false}; }
 
 class ParamSchema {
  public:
-  using Field = std::variant<double*, int*, bool*, std::string*>;
+  using Field = std::variant<double*, float*, int*, int64_t*, bool*, std::string*>;
   struct Entry {
     std::string key;
     Field field;
@@ -32,7 +33,9 @@ class ParamSchema {
 
   // Binds `key` to a field; the field's value now is its default. Keys are unique.
   ParamSchema& add(const std::string& key, double* field, const std::string& doc, ParamRange range = {});
+  ParamSchema& add(const std::string& key, float* field, const std::string& doc, ParamRange range = {});
   ParamSchema& add(const std::string& key, int* field, const std::string& doc, ParamRange range = {});
+  ParamSchema& add(const std::string& key, int64_t* field, const std::string& doc, ParamRange range = {});
   ParamSchema& add(const std::string& key, bool* field, const std::string& doc);
   ParamSchema& add(const std::string& key, std::string* field, const std::string& doc,
                    std::vector<std::string> choices = {});

@@ -4,6 +4,15 @@
 
 namespace botlab {
 
+ParamSchema action_model_param_schema(ActionModelParams* p) {
+  ParamSchema s;
+  s.add("alpha1", &p->alpha1, "rotation noise from rotation (PR table 5.6), rad^2 per rad^2", non_negative())
+      .add("alpha2", &p->alpha2, "rotation noise from translation, rad^2 per m^2", non_negative())
+      .add("alpha3", &p->alpha3, "translation noise from translation, m^2 per m^2", non_negative())
+      .add("alpha4", &p->alpha4, "translation noise from rotation, m^2 per rad^2", non_negative());
+  return s;
+}
+
 OdometryMotion decompose_odometry(const Pose2D& prev, const Pose2D& cur, const ActionModelParams& p) {
   OdometryMotion m;
   const double dx = cur.x - prev.x, dy = cur.y - prev.y;

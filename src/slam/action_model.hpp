@@ -12,6 +12,7 @@
 //    particles are left where they are (a stationary robot does not diffuse its particle cloud).
 #include <random>
 
+#include "common/param_schema.hpp"
 #include "common/pose.hpp"
 
 namespace botlab {
@@ -33,6 +34,8 @@ struct ActionModelParams {
   // translation is the displacement projected on the heading.
   double min_trans_for_direction_m = 0.002;
 };
+// The noise parameters by name, with their docs and ranges.
+ParamSchema action_model_param_schema(ActionModelParams* p);
 
 // The motion between two odometry poses in rot1-trans-rot2 form (trans < 0 when driving backwards).
 struct OdometryMotion {

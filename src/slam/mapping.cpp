@@ -8,6 +8,18 @@
 
 namespace botlab {
 
+ParamSchema mapping_param_schema(MappingParams* p) {
+  ParamSchema s;
+  s.add("hit_odds", &p->hit_odds, "log-odds added to a beam's end cell", between(0, 127))
+      .add("miss_odds", &p->miss_odds, "log-odds taken from the cells a beam passes", between(0, 127))
+      .add("max_range_m", &p->max_range_m, "beams are used up to this range, m", positive())
+      .add("ray_stride", &p->ray_stride, "use every n-th beam", between(1, 1000))
+      .add("hit_depth_m", &p->hit_depth_m, "the hit is marked this far behind the measured surface, m",
+           between(0.0, 1.0))
+      .add("clear_no_return", &p->clear_no_return, "clear along the range limit for beams without a return");
+  return s;
+}
+
 Mapper::Mapper(const MappingParams& params) : params_(params) {}
 
 MappingStats Mapper::update(const LaserScan& scan, const Pose2D& start_pose, const Pose2D& end_pose,

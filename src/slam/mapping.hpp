@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "common/laser_scan.hpp"
+#include "common/param_schema.hpp"
 #include "common/pose.hpp"
 #include "slam/moving_laser_scan.hpp"
 #include "slam/occupancy_grid.hpp"
@@ -49,6 +50,8 @@ struct MappingParams {
   double grow_block_m = 0.0;
   std::size_t max_grid_cells = 64000000;  // 400 m x 400 m at 5 cm: 64 MB of cells
 };
+// Every field a configuration file sets, by name, with its doc and range.
+ParamSchema mapping_param_schema(MappingParams* p);
 
 struct MappingStats {
   int beams = 0;             // beams used (after the stride)

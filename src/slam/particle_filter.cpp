@@ -6,6 +6,17 @@
 
 namespace botlab {
 
+ParamSchema particle_filter_param_schema(ParticleFilterParams* p) {
+  ParamSchema s;
+  s.add_all("action", action_model_param_schema(&p->action));
+  s.add_all("sensor", sensor_model_param_schema(&p->sensor));
+  s.add("log_likelihood_scale", &p->log_likelihood_scale, "temper the scan log-likelihood by this factor",
+        positive())
+      .add("resample_ess_fraction", &p->resample_ess_fraction,
+           "resample when the effective sample size falls below this share of the particles", between(0.0, 1.0));
+  return s;
+}
+
 void low_variance_resample(const std::vector<double>& weights, int count, double r, std::vector<int>* indices) {
   indices->clear();
   if (weights.empty() || count <= 0) return;

@@ -22,6 +22,7 @@
 #include <random>
 #include <vector>
 
+#include "common/param_schema.hpp"
 #include "common/laser_scan.hpp"
 #include "common/pose.hpp"
 #include "slam/action_model.hpp"
@@ -93,6 +94,8 @@ struct ParticleFilterParams {
   // (mixture MCL): 1 = the book's blind random particles. 20 costs ~2 ms per lost scan at 100 injected.
   int injection_candidates_per_particle = 20;
 };
+// The filter's tuning by name ("action.*", "sensor.*"); particle count, seed and injection stay flags.
+ParamSchema particle_filter_param_schema(ParticleFilterParams* p);
 
 // What a user looks at to tell whether localization is working.
 struct FilterQuality {

@@ -9,6 +9,19 @@
 
 namespace botlab {
 
+ParamSchema sensor_model_param_schema(SensorModelParams* p) {
+  ParamSchema s;
+  s.add("z_hit", &p->z_hit, "weight of the hit Gaussian (PR 6.4)", between(0.0, 1.0))
+      .add("z_rand", &p->z_rand, "weight of random readings", between(0.0, 1.0))
+      .add("z_max", &p->z_max, "weight of no-return readings", between(0.0, 1.0))
+      .add("sigma_hit_m", &p->sigma_hit_m, "spread of the hit Gaussian, m", positive())
+      .add("behind_weight", &p->behind_weight,
+           "an end point behind a wall's face scores as this many times its depth in front (1: symmetric)",
+           non_negative())
+      .add("beam_stride", &p->beam_stride, "score every n-th beam", between(1, 1000));
+  return s;
+}
+
 SensorModel::SensorModel(const SensorModelParams& params) : params_(params) {
   if (!(params_.behind_weight >= 0.0))
     throw std::invalid_argument("sensor model: behind_weight must be >= 0 (got " +

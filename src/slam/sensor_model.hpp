@@ -35,6 +35,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "common/param_schema.hpp"
 #include "common/laser_scan.hpp"
 #include "common/pose.hpp"
 #include "slam/moving_laser_scan.hpp"
@@ -75,6 +76,8 @@ struct SensorModelParams {
   // A map cell is an obstacle when its log-odds is above this (botlab: > 0).
   int occupied_threshold = 0;
 };
+// The likelihood field's parameters by name, with their docs and ranges.
+ParamSchema sensor_model_param_schema(SensorModelParams* p);
 
 class SensorModel {
  public:

@@ -10,6 +10,7 @@
 #include <CLI/CLI.hpp>
 
 #include "common/channels.hpp"
+#include "common/config_file.hpp"
 #include "common/lcm_convert.hpp"
 #include "common/lcm_log.hpp"
 #include "common/lcm_url.hpp"
@@ -57,8 +58,6 @@ int main(int argc, char** argv) {
                  "write map.map, map.png, map.pgm + map.yaml, slam.log and summary.json here (offline: required)");
   app.add_option("--pose-channel", opt.pose_channel,
                  "mapping-only: the pose input (default: the SLAM pose channel; TRUE_POSE = ground truth)");
-  app.add_option("--map-every", params.map_every_n_scans, "publish SLAM_MAP every N scans (0: only at the end)")
-      ->capture_default_str()->check(CLI::NonNegativeNumber);
   // Without --map-width/--map-height/--map-origin the map grows as the robot goes (SlamParams::map_grows).
   app.add_option("--map-width", map_w,
                  "a fixed map, clipped at its edge, this wide in metres (default: the map grows as needed)")
@@ -70,24 +69,6 @@ int main(int argc, char** argv) {
                  "a fixed map with this lower-left corner (default size 10 m x 10 m; without any of these flags the "
                  "map grows, and a fixed one is centred on 0, 0)")
       ->expected(2);
-  app.add_option("--map-block", params.map_block_m,
-                 "a growing map grows by whole blocks of this many metres (on a lattice anchored at 0, 0)")
-      ->capture_default_str()->check(CLI::PositiveNumber);
-  app.add_option("--map-publish-budget", params.map_publish_cells_per_scan,
-                 "SLAM_MAP size budget: a map of N cells is published at most every ceil(N / budget) scans (0: none)")
-      ->capture_default_str()->check(CLI::NonNegativeNumber);
-  app.add_option("--hit-odds", params.mapping.hit_odds, "log-odds added to a beam's end cell")->capture_default_str()
-      ->check(CLI::Range(0, 127));
-  app.add_option("--miss-odds", params.mapping.miss_odds, "log-odds taken from cells a beam passes")
-      ->capture_default_str()->check(CLI::Range(0, 127));
-  app.add_option("--max-range", params.mapping.max_range_m, "beams are used up to this range, metres")
-      ->capture_default_str()->check(CLI::PositiveNumber);
-  app.add_option("--ray-stride", params.mapping.ray_stride, "use every n-th beam")->capture_default_str()
-      ->check(CLI::PositiveNumber);
-  app.add_flag("--clear-no-return", params.mapping.clear_no_return,
-               "clear along max range for beams without a return (off: dropouts on walls would erase them)");
-  app.add_option("--hit-depth", params.mapping.hit_depth_m,
-                 "mark the hit this far behind the measured surface, metres")->capture_default_str();
   app.add_option("--scan-period", scan_period,
                  "seconds one revolution takes, to spread the times of scans stamped at once (-1: measured "
                  "between scans, else 0.2; 0: instantaneous scans)")->capture_default_str();
@@ -96,8 +77,6 @@ int main(int argc, char** argv) {
                  "where the revolution starts relative to the scan's utime, in periods (scans stamped at once): "
                  "0 = utime is the start, -1 = the end; auto = offline, from when the scans reached the log "
                  "relative to the odometry (real botlab logs: the end), else 0")->capture_default_str();
-  app.add_option("--lidar-max-range", params.scan_import.max_range_m, "longer lidar ranges are no returns, metres")
-      ->capture_default_str();
   const std::string mcl = "Localization and SLAM (particle filter)";
   auto* particles_opt = app.add_option("--num-particles", pf.num_particles,
                                        "particles (default 1000 in localization, 300 in full SLAM)")
@@ -109,88 +88,13 @@ int main(int argc, char** argv) {
                "localization: augmented MCL, inject random particles when the fit drops (kidnapped robot)")
       ->group(mcl);
   app.add_option("--initial-pose", initial, "x y theta: the start pose (default 0 0 0)")->expected(3)->group(mcl);
-  app.add_option("--alpha1", pf.action.alpha1, "action model: rotation noise from rotation")->capture_default_str()
-      ->group(mcl);
-  app.add_option("--alpha2", pf.action.alpha2, "action model: rotation noise from translation")
-      ->capture_default_str()->group(mcl);
-  app.add_option("--alpha3", pf.action.alpha3, "action model: translation noise from translation")
-      ->capture_default_str()->group(mcl);
-  app.add_option("--alpha4", pf.action.alpha4, "action model: translation noise from rotation")
-      ->capture_default_str()->group(mcl);
-  app.add_option("--z-hit", pf.sensor.z_hit, "sensor model: weight of the hit Gaussian")->capture_default_str()
-      ->group(mcl);
-  app.add_option("--z-rand", pf.sensor.z_rand, "sensor model: weight of random readings")->capture_default_str()
-      ->group(mcl);
-  app.add_option("--z-max", pf.sensor.z_max, "sensor model: weight of no-return readings")->capture_default_str()
-      ->group(mcl);
-  app.add_option("--sigma-hit", pf.sensor.sigma_hit_m, "sensor model: hit spread, metres")->capture_default_str()
-      ->check(CLI::PositiveNumber)->group(mcl);
-  app.add_option("--behind-weight", pf.sensor.behind_weight,
-                 "sensor model: end points behind a wall's surface score as this many times their depth in front "
-                 "(1 symmetric; 0.1 for a lidar that reads long near walls, like the real Mbot log's)")
-      ->capture_default_str()->check(CLI::NonNegativeNumber)->group(mcl);
-  app.add_option("--beam-stride", pf.sensor.beam_stride, "sensor model: score every n-th beam")
-      ->capture_default_str()->check(CLI::PositiveNumber)->group(mcl);
-  app.add_option("--likelihood-scale", pf.log_likelihood_scale, "temper the scan log-likelihood by this factor")
-      ->capture_default_str()->check(CLI::PositiveNumber)->group(mcl);
-  app.add_option("--resample-ess", pf.resample_ess_fraction, "resample when ESS < this share of the particles")
-      ->capture_default_str()->check(CLI::Range(0.0, 1.0))->group(mcl);
-  app.add_option("--slam-map-min-trans", params.slam_map_min_trans_m,
-                 "full SLAM: map a scan after this much motion since the last mapped one, metres")
-      ->capture_default_str()->check(CLI::NonNegativeNumber)->group(mcl);
-  app.add_option("--slam-map-min-rot", params.slam_map_min_rot_rad, "full SLAM: ... or this much rotation, rad")
-      ->capture_default_str()->check(CLI::NonNegativeNumber)->group(mcl);
-  app.add_flag("--refine,!--no-refine", params.slam_refine,
-               "full SLAM: refine the estimate by scan-to-map matching before mapping the scan")->group(mcl);
-  app.add_option("--match-min-score", params.slam_match_min_score, "full SLAM: accept matches scoring above this")
-      ->capture_default_str()->group(mcl);
-  app.add_option("--match-window", params.slam_match.window_xy_m, "full SLAM: match search window, +- metres")
-      ->capture_default_str()->group(mcl);
-  app.add_option("--match-window-theta", params.slam_match.window_theta_rad, "full SLAM: ... +- radians")
-      ->capture_default_str()->group(mcl);
-  app.add_flag("--loop-closure,!--no-loop-closure", params.slam_loop_closure,
-               "full SLAM: pose graph with loop closures; the map is rebuilt at the optimised poses")
-      ->capture_default_str()->group(mcl);
+  ParamSchema schema = slam_param_schema(&params);  // the knobs: --config FILE (YAML), --set KEY=VALUE
   std::string loop_edges = slam_loop_edges_name(params.slam_loop_edges);
-  app.add_option("--loop-edges", loop_edges,
-                 "full SLAM loop closure: consecutive edges from 'match' (scan match on a local map) or "
-                 "'filter' (the filter's estimates)")
-      ->capture_default_str()->check(CLI::IsMember({"match", "filter"}))->group(mcl);
-  app.add_flag("--loop-live,!--no-loop-live", params.slam_loop_live_correction,
-               "full SLAM loop closure: optimisations move the filter and rebuild the map (else only "
-               "trajectory_optimized.tum)")->capture_default_str()->group(mcl);
-  app.add_option("--loop-grid-cell", params.slam_loop.submap_grid.meters_per_cell,
-                 "full SLAM loop closure: submap grid cell, m")->capture_default_str()->group(mcl);
-  app.add_option("--loop-grid-sigma", params.slam_loop.submap_grid.sigma_m,
-                 "full SLAM loop closure: submap likelihood width, m")->capture_default_str()->group(mcl);
-  app.add_option("--loop-sigma", params.slam_loop.loop_sigma_xy_m, "full SLAM loop closure: loop-edge std. dev., m")
-      ->capture_default_str()->group(mcl);
-  app.add_option("--loop-sigma-theta", params.slam_loop.loop_sigma_theta_rad,
-                 "full SLAM loop closure: loop-edge std. dev., rad")->capture_default_str()->group(mcl);
-  app.add_option("--loop-slide-drop", params.slam_loop.loop_min_slide_drop,
-                 "full SLAM loop closure: reject matches whose score drops less than this 10 cm off")
-      ->capture_default_str()->group(mcl);
-  app.add_option("--loop-beam-stride", params.slam_loop_beam_stride, "full SLAM loop closure: matching beam stride")
-      ->capture_default_str()->check(CLI::PositiveNumber)->group(mcl);
-  app.add_option("--loop-edge-sigma", params.slam_loop_match_sigma_xy_m,
-                 "full SLAM loop closure: consecutive-edge std. dev., m")->capture_default_str()->group(mcl);
-  app.add_option("--loop-edge-sigma-theta", params.slam_loop_match_sigma_theta_rad,
-                 "full SLAM loop closure: consecutive-edge std. dev., rad")->capture_default_str()->group(mcl);
-  app.add_flag("--loop-loosen-snaps,!--no-loop-loosen-snaps", params.slam_loop_loosen_snaps,
-               "full SLAM loop closure: filter edges as loose as their disagreement with odometry")
-      ->capture_default_str()->group(mcl);
-  app.add_option("--loop-submap-nodes", params.slam_loop.submap_nodes, "full SLAM loop closure: nodes per submap")
-      ->capture_default_str()->check(CLI::PositiveNumber)->group(mcl);
-  app.add_option("--loop-min-score", params.slam_loop.loop_min_score, "full SLAM loop closure: acceptance score")
-      ->capture_default_str()->group(mcl);
-  app.add_option("--loop-window", params.slam_loop.loop_match.window_xy_m,
-                 "full SLAM loop closure: search window, +- metres")->capture_default_str()->group(mcl);
-  app.add_option("--loop-local-map-nodes", params.slam_loop_local_map_nodes,
-                 "full SLAM loop closure: nodes in the local map of --loop-edges match")
-      ->capture_default_str()->check(CLI::PositiveNumber)->group(mcl);
-  app.add_option("--particles-every", params.particles_every_n_scans,
-                 "publish SLAM_PARTICLES every N scans (0: never)")->capture_default_str()
-      ->check(CLI::NonNegativeNumber)->group(mcl);
+  schema.add("loop.edges", &loop_edges,
+             "consecutive edges from 'match' (scan match on a local map) or 'filter' (the filter's estimates)",
+             {"match", "filter"});
+  ConfigFlags config;
+  config.add_to(app);
   app.add_flag("--no-progress", no_progress, "no progress bar");
   app.add_flag("--quiet,-q", opt.quiet, "no warnings or final line on stderr");
   SlamLiveOptions live;
@@ -201,6 +105,12 @@ int main(int argc, char** argv) {
   add_channel_flags(app, opt.channels);
   add_lcm_url_flag(app, lcm_url);
   CLI11_PARSE(app, argc, argv);
+  try {
+    if (config.apply(schema, "slam_main")) return 0;
+  } catch (const ConfigError& e) {
+    std::cerr << "slam_main: " << e.what() << "\n";
+    return 2;
+  }
   opt.progress = !no_progress;
   params.slam_loop_edges = loop_edges == "filter" ? SlamLoopEdges::kFilterDelta : SlamLoopEdges::kLocalMatch;
 

@@ -30,6 +30,7 @@
 #include <lcmtypes/particles_t.hpp>
 #include <lcmtypes/pose_xyt_t.hpp>
 
+#include "common/param_schema.hpp"
 #include "common/lcm_convert.hpp"
 #include "common/odometry_continuity.hpp"
 #include "common/pose_buffer.hpp"
@@ -187,6 +188,9 @@ struct SlamParams {
                              ScanMatchParams{0.15, 0.0524, 1, 0.00873, true, 20, 0.3, 0.3},
                              3.0, 3, 2, 0.65, 0.3, 0.05, 0.02, 4, PoseGraphParams{15, 1.0, 1e-5}, true, 0.1};
 };
+// The configuration file's keys (slam_main --print-config): mapping, filter, map publishing, full SLAM and
+// its loop closure, by name with docs and ranges.
+ParamSchema slam_param_schema(SlamParams* p);
 
 struct SlamStats {
   int64_t scans_received = 0;
