@@ -8,7 +8,7 @@
 
 namespace botlab {
 
-// The targets (issue 7): COMPLETE, coverage >= 95 %, correlation >= 0.85, no collision, within 5 cm of home.
+// The Challenge's targets: COMPLETE, coverage >= 95 %, correlation >= 0.85, no collision, within 5 cm of home.
 struct ExploreTargets {
   double min_coverage = 0.95;
   double min_correlation = 0.85;

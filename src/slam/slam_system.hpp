@@ -55,6 +55,25 @@ const char* slam_mode_name(SlamMode mode);
 enum class SlamLoopEdges { kFilterDelta, kLocalMatch };
 const char* slam_loop_edges_name(SlamLoopEdges e);
 
+// Full SLAM's local scan match (loop edges 'match'): ScanMatchParams' defaults with a +-10 degree window.
+inline ScanMatchParams full_slam_local_match_defaults() {
+  ScanMatchParams p;
+  p.window_theta_rad = 0.1745;
+  return p;
+}
+// Full SLAM's loop closer: LoopCloserParams' defaults (graph SLAM's) with smaller submaps, a narrower search,
+// loop edges from the nearest node, and sliding matches rejected.
+inline LoopCloserParams full_slam_loop_defaults() {
+  LoopCloserParams p;
+  p.submap_nodes = 20;
+  p.loop_match.window_xy_m = 0.5;
+  p.loop_match.window_theta_rad = 0.1745;
+  p.loop_search_radius_m = 3.0;
+  p.link_nearest_node = true;
+  p.loop_min_slide_drop = 0.1;
+  return p;
+}
+
 struct SlamParams {
   SlamMode mode = SlamMode::kMappingOnly;
   MappingParams mapping;
@@ -165,8 +184,8 @@ struct SlamParams {
   double slam_node_min_angle_rad = 0.0873;  // 5 degrees
   int slam_loop_beam_stride = 2;             // matching points: every n-th beam
   int slam_loop_local_map_nodes = 30;        // kLocalMatch: nodes in the rolling local map
-  MatchGridParams slam_loop_local_grid{0.05, 0.1f, 1.0f, 1.0};
-  ScanMatchParams slam_loop_local_match{0.3, 0.1745, 1, 0.01745, true, 20, 0.3, 0.2};  // +-0.3 m, +-10 deg
+  MatchGridParams slam_loop_local_grid;
+  ScanMatchParams slam_loop_local_match = full_slam_local_match_defaults();
   double slam_loop_local_min_score = 0.3;    // below: the odometry step is the edge
   double slam_loop_match_sigma_xy_m = 0.02, slam_loop_match_sigma_theta_rad = 0.01;
   double slam_loop_odom_sigma_xy_m = 0.1, slam_loop_odom_sigma_theta_rad = 0.05;
@@ -182,11 +201,7 @@ struct SlamParams {
   // look-alike corridors one corridor apart out of the window; smaller submaps (the maze's corridors are
   // short). Loop matches that slide (a corridor) are rejected (loop_min_slide_drop 0.1; maze seeds 2, 3:
   // correlation 0.330, 0.259 with the check, 0.202, 0.066 without).
-  LoopCloserParams slam_loop{20,
-                             MatchGridParams{0.05, 0.1f, 1.0f, 1.0},
-                             ScanMatchParams{0.5, 0.1745, 3, 0.0262, false, 20, 0.3, 0.3},
-                             ScanMatchParams{0.15, 0.0524, 1, 0.00873, true, 20, 0.3, 0.3},
-                             3.0, 3, 2, 0.65, 0.3, 0.05, 0.02, 4, PoseGraphParams{15, 1.0, 1e-5}, true, 0.1};
+  LoopCloserParams slam_loop = full_slam_loop_defaults();
 };
 // The configuration file's keys (slam_main --print-config): mapping, filter, map publishing, full SLAM and
 // its loop closure, by name with docs and ranges.
