@@ -8,8 +8,9 @@ Conventions (docs/design.md section 3):
     theta_i = -(angle_min + i * angle_increment).
   - Ranges outside [range_min, range_max], NaN or inf become 0 (no return).
   - Beam times: header.stamp is the first beam's time (the ROS convention); beam i is at
-    stamp + i * time_increment, or, when the scan has no time_increment, spread over --sweep-time
-    (a SICK's mirror turns at 75 Hz: 13.3 ms), so that readers do not respread them.
+    stamp + i * time_increment, or, when the scan has no time_increment, all at the stamp (the scan is
+    stamped at once: slam_main then takes a partial turn as instantaneous and spreads a full turn over the
+    interval between scans), or spread over --sweep-time when given.
   - Odometry: x, y of pose.pose.position, theta = yaw of the orientation quaternion.
 
 Run through the build's wrapper (BUILD/bin/bag2lcm), which puts the generated Python message
@@ -31,8 +32,9 @@ def parse_args(argv):
     p.add_argument("--odom-topic", default="/odom", help="nav_msgs/Odometry topic (default /odom)")
     p.add_argument("--lidar-channel", default="LIDAR", help="LCM channel for scans (default LIDAR)")
     p.add_argument("--odometry-channel", default="ODOMETRY", help="LCM channel for odometry (default ODOMETRY)")
-    p.add_argument("--sweep-time", type=float, default=0.0133,
-                   help="seconds one scan takes, for scans without time_increment (default 0.0133)")
+    p.add_argument("--sweep-time", type=float, default=0.0,
+                   help="seconds one scan takes, for scans without time_increment (default 0: stamped at once, "
+                        "as ROS means it; the reader decides what that implies)")
     p.add_argument("--bag-time", action="store_true",
                    help="use the bag's record times instead of the header stamps")
     p.add_argument("--max-messages", type=int, default=0, help="stop after this many imported messages (0: all)")

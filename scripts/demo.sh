@@ -9,13 +9,16 @@ log=${1:-data/obstacle_10mx10m_5cm.log}
 out=${2:-out/demo}
 truth_map="${log%.log}.map"
 bash scripts/setup.sh
-# Only what the demo runs (the tests are scripts/test.sh's job); ninja's [done/total] counter shows progress,
-# the whole build output goes to build/demo-build.log.
+# Only what the demo runs (the tests are scripts/test.sh's job). The user sees build.sh's steps (configuring,
+# building) and Ninja's [done/total] counter on one line; the whole build output goes to build/demo-build.log.
 start=$SECONDS
 mkdir -p build
+echo "== building slam_main, slam_eval and botgui (a few minutes from a fresh clone; output in build/demo-build.log)"
 set +o pipefail
 bash scripts/build.sh build slam_main slam_eval botgui 2>&1 | tee build/demo-build.log |
-  { grep --line-buffered -oE '^\[[0-9]+/[0-9]+\]' | awk '{ printf "\rbuild %s", $1; fflush() } END { print "" }'; }
+  awk '/^build\.sh:/ { print; fflush(); next }
+       match($0, /^\[[0-9]+\/[0-9]+\]/) { printf "\rbuilding %s", substr($0, RSTART, RLENGTH); fflush(); n = 1 }
+       END { if (n) print "" }'
 rc=${PIPESTATUS[0]}
 set -o pipefail
 if [ "$rc" -ne 0 ]; then tail -n 40 build/demo-build.log >&2; echo "demo: the build failed (build/demo-build.log)" >&2; exit 1; fi

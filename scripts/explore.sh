@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The exploration loop as separate LCM processes (issue 7):
+# The exploration loop as separate LCM processes:
 #   mbot_sim (live) + slam_main + motion_planner --explore + motion_controller + lcm-logger,
 # on a private URL udpm://239.255.76.67:PORT?ttl=0 (never leaves the host). Waits until the planner reports
 # COMPLETE or FAILED (it exits then: --exit-when-done) or a timeout, ends every process it started by pid,

@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
-# Exploration robustness (issue 7): explore_bench on every world under data/worlds at several seeds, default
+# Exploration robustness: explore_bench on every world under data/worlds at several seeds, default
 # settings, one table row per run and the count of runs that meet all the targets (COMPLETE, coverage >= 0.95,
 # correlation >= 0.85, no collision, end within 0.05 m of (0,0)).
 #   scripts/explore_seeds.sh [BUILD_DIR (default build)] [SEEDS (default "1 2 3 4 5")] [OUT_DIR (default out/explore_seeds)]
-#   extra explore_bench flags: EXPLORE_FLAGS="--loop-closure" scripts/explore_seeds.sh
+#   extra explore_bench flags: EXPLORE_FLAGS="--set slam.loop.enabled=true" scripts/explore_seeds.sh
 set -euo pipefail
 ROOT="$(cd "$(dirname "$0")/.." && pwd)"
 BUILD="$(cd "${1:-$ROOT/build}" && pwd)"

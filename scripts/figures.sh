@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# All the SLAM figures (issues 4 and 5) into out/figures with an index page, rerunnable:
+# All the SLAM figures into out/figures with an index page, rerunnable:
 #   for each shipped log (data/*_10mx10m_5cm.log): full SLAM (slam_main, seed 1, default particles),
 #   scored by slam_eval; the final map with the estimated trajectory in blue and the truth in red
 #   (botgui --png, or scripts/slam_plots.py map when botgui is not built); the position and heading
@@ -21,6 +21,22 @@ BOTGUI=""
 PLOT="$ROOT/scripts/python.sh $ROOT/scripts/slam_plots.py"
 INDEX="$OUT/index.md"
 
+# Progress on stderr: each step as it starts, numbered out of the whole, with the time so far (the runs,
+# the video and the mapping figures take minutes together).
+LOGS=("$ROOT"/data/*_10mx10m_5cm.log)
+STEPS=0
+for LOG in "${LOGS[@]}"; do
+  STEPS=$((STEPS + 1))
+  [[ -f "${LOG%.log}.map" ]] && STEPS=$((STEPS + 1))
+done
+[[ -n "$BOTGUI" && -f "$ROOT/data/obstacle_10mx10m_5cm.log" ]] && STEPS=$((STEPS + 1))
+STEPS=$((STEPS + 1))
+STEP=0
+step() {
+  STEP=$((STEP + 1))
+  printf 'figures.sh [%d/%d] %3d s: %s\n' "$STEP" "$STEPS" "$SECONDS" "$*" >&2
+}
+
 {
   echo "# SLAM figures"
   echo
@@ -31,16 +47,18 @@ INDEX="$OUT/index.md"
   echo
 } > "$INDEX"
 
-for LOG in "$ROOT"/data/*_10mx10m_5cm.log; do
+for LOG in "${LOGS[@]}"; do
   NAME="$(basename "$LOG" .log)"
   MAP="$ROOT/data/$NAME.map"
   for MODE in slam localization; do
     RUN="$OUT/runs/${NAME}_$MODE"
     rm -rf "$RUN"
     if [[ $MODE == slam ]]; then
+      step "$NAME: full SLAM, its scores, map and error plots"
       "$SLAM" --log "$LOG" --out "$RUN" --seed 1 --no-progress -q
     else
       [[ -f "$MAP" ]] || continue
+      step "$NAME: localization on $NAME.map, its scores, map and error plots"
       "$SLAM" --localization-only "$MAP" --log "$LOG" --out "$RUN" --seed 1 --no-progress -q
     fi
     TRUTHMAP=()
@@ -82,6 +100,7 @@ done
 # The video: obstacle_10mx10m_5cm.log, the map growing with the robot and the particles.
 OBST="$ROOT/data/obstacle_10mx10m_5cm.log"
 if [[ -n "$BOTGUI" && -f "$OBST" ]]; then
+  step "video of full SLAM on obstacle_10mx10m_5cm.log (botgui --video)"
   "$BOTGUI" --log "$OBST" --log "$OUT/runs/obstacle_10mx10m_5cm_slam/slam.log" --video "$OUT/obstacle_slam.mp4" \
     --show particles --quiet
   VID="$(ls "$OUT"/obstacle_slam.* 2>/dev/null | head -1)"
@@ -95,7 +114,8 @@ if [[ -n "$BOTGUI" && -f "$OBST" ]]; then
   } >> "$INDEX"
 fi
 
-# The mapping figures (issue 3) in the same folder and index.
+# The mapping figures in the same folder and index.
+step "mapping figures (scripts/figures_mapping.py; its output in $OUT/mapping.txt)"
 if "$ROOT/scripts/python.sh" "$ROOT/scripts/figures_mapping.py" --build "$BUILD" --out "$OUT" > "$OUT/mapping.txt" 2>&1; then
   {
     echo "## Mapping with known poses (scripts/figures_mapping.py)"

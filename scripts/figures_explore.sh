@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Exploration figures (issue 7 item 6): for every world under data/worlds, explore_bench (full SLAM, default
+# Exploration figures: for every world under data/worlds, explore_bench (full SLAM, default
 # settings) keeps its run in out/explore/WORLD; then
 #   out/figures/explore_WORLD.png    final SLAM map, SLAM trajectory in blue, true trajectory in red (matplotlib)
 #   out/figures/explore_WORLD_botgui.png   the viewer's headless rendering of the run's log (when botgui is built)

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Mapping figures (issue 3), rerunnable: builds each map with slam_main --mapping-only and draws it
+"""Mapping figures, rerunnable: builds each map with slam_main --mapping-only and draws it
 black (confidently occupied) through grey (unknown) to white (confidently free), the true trajectory
 in red.
 
@@ -96,7 +96,7 @@ def main():
     ap.add_argument("--build", default=os.path.join(ROOT, "build"))
     ap.add_argument("--out", default=os.path.join(ROOT, "out", "figures"))
     args = ap.parse_args()
-    b = {"slam_main": os.path.join(args.build, "src", "slam", "slam_main"),
+    b = {"slam_main": os.path.join(args.build, "bin", "slam_main"),
          "map_compare": os.path.join(args.build, "bin", "map_compare"),
          "carmen2lcm": os.path.join(args.build, "bin", "carmen2lcm")}
     gen_python = os.path.join(args.build, "gen", "python")

@@ -1,9 +1,12 @@
 #!/usr/bin/env bash
-# The Intel Research Lab benchmark (issue 5): imports ../shared/datasets/intel.orig.bag (raw odometry),
-# runs graph_slam on it, scores the result and the raw odometry with relations_error against
-# intel.relations (Kuemmerle et al. 2009), and prints them next to the published figures.
+# The Intel Research Lab benchmark: imports ../shared/datasets/intel.orig.bag (raw odometry), runs
+# slam_main's full SLAM on it with its defaults (the particle-filter front end) and with the scan-matching
+# front end (slam.front_end=scan_match, scored on its final optimised trajectory), each on one core, scores
+# them and the raw odometry with relations_error against intel.relations (Kuemmerle et al. 2009), and
+# prints them next to the published figures with the CPU time. SLAM_MAP and SLAM_PARTICLES are not
+# recorded (output rates only: the estimates are the same).
 # Usage: scripts/intel_benchmark.sh [BUILD_DIR (default build)] [OUT_DIR (default BUILD_DIR/intel_benchmark)]
-#        extra graph_slam flags can be passed in GRAPH_SLAM_FLAGS.
+#        extra slam_main flags for both runs can be passed in SLAM_FLAGS.
 set -euo pipefail
 here="$(cd "$(dirname "$0")/.." && pwd)"
 build="${1:-$here/build}"
@@ -12,36 +15,45 @@ shared="${BOTLAB_SHARED_DIR:-$here/../shared}"
 bag="$shared/datasets/intel.orig.bag"
 rel="$shared/datasets/intel.relations"
 for f in "$bag" "$rel"; do [[ -f "$f" ]] || { echo "intel_benchmark: $f not found" >&2; exit 1; }; done
-for t in bag2lcm log2tum graph_slam relations_error; do
+for t in bag2lcm log2tum slam_main relations_error; do
   [[ -x "$build/bin/$t" ]] || { echo "intel_benchmark: $build/bin/$t missing (build it first)" >&2; exit 1; }
 done
 mkdir -p "$out"
 log="$out/intel.log"
 if [[ ! -s "$log" ]]; then "$build/bin/bag2lcm" "$bag" "$log" --quiet; fi
 "$build/bin/log2tum" "$log" "$out/odometry.tum" --channel ODOMETRY
-start=$(date +%s.%N)
-# shellcheck disable=SC2086
-"$build/bin/graph_slam" --log "$log" --out "$out/graph_slam" ${GRAPH_SLAM_FLAGS:-}
-end=$(date +%s.%N)
+run() {  # run NAME [slam_main flags]: one core, CPU seconds to OUT/NAME/cpu_s
+  local name="$1"; shift
+  # shellcheck disable=SC2086
+  /usr/bin/time -f %U -o "$out/$name.cpu" taskset -c 0 "$build/bin/slam_main" --log "$log" --out "$out/$name" \
+    --set map.every_n_scans=0 --set particles_every_n_scans=0 --no-progress -q "$@" ${SLAM_FLAGS:-}
+}
+run filter
+run scan_match --set slam.front_end=scan_match
 "$build/bin/relations_error" "$out/odometry.tum" "$rel" --json > "$out/odometry_relations.json"
-"$build/bin/relations_error" "$out/graph_slam/trajectory.tum" "$rel" --json > "$out/graph_slam_relations.json"
-python3 - "$out" "$start" "$end" <<'PY'
+"$build/bin/relations_error" "$out/filter/trajectory.tum" "$rel" --json > "$out/filter_relations.json"
+"$build/bin/relations_error" "$out/scan_match/trajectory_optimized.tum" "$rel" --json > "$out/scan_match_relations.json"
+python3 - "$out" <<'PY'
 import json, sys
-out, start, end = sys.argv[1], float(sys.argv[2]), float(sys.argv[3])
-odo = json.load(open(out + "/odometry_relations.json"))
-gs = json.load(open(out + "/graph_slam_relations.json"))
-st = json.load(open(out + "/graph_slam/stats.json"))
-rows = [("raw odometry (this log)", odo["trans_mean_m"], odo["trans_std_m"], odo["rot_mean_deg"], odo["rot_std_deg"]),
-        ("graph_slam (this project)", gs["trans_mean_m"], gs["trans_std_m"], gs["rot_mean_deg"], gs["rot_std_deg"]),
-        ("scan matching (published)", 0.220, 0.296, None, None),
-        ("GMapping RBPF (published)", 0.070, 0.083, None, None),
-        ("graph mapping (published)", 0.031, 0.026, None, None)]
-print("Intel Research Lab, relations metric (Kuemmerle et al. 2009), %d relations (%d missing)" % (gs["used"], gs["missing"]))
-print("%-28s %18s %18s" % ("method", "translation (m)", "rotation (deg)"))
-for name, tm, ts, rm, rs in rows:
-    rot = "%7.3f +- %6.3f" % (rm, rs) if rm is not None else "%18s" % "-"
-    print("%-28s %7.3f +- %6.3f %18s" % (name, tm, ts, rot))
-print("graph_slam: %d scans, %d nodes, %d loop closures; %.1f s SLAM (%.2f ms/scan, %.1fx real time), %.1f s wall in all"
-      % (st["scans"], st["nodes"], st["loop_closures"], st["slam_s"], st["ms_per_scan"], st["real_time_factor"], end - start))
-print("target <= 0.10 m: %s; GMapping's 0.070 m is %+.3f m from ours" % ("met" if gs["trans_mean_m"] <= 0.10 else "NOT met", gs["trans_mean_m"] - 0.070))
+out = sys.argv[1]
+def j(name): return json.load(open("%s/%s" % (out, name)))
+def cpu(name): return float(open("%s/%s.cpu" % (out, name)).read().split()[-1])
+odo = j("odometry_relations.json")
+rows = [("raw odometry (this log)", odo, None, None)]
+for name, label in (("filter", "slam_main defaults (filter)"), ("scan_match", "slam_main scan_match")):
+    s = j(name + "/summary.json")
+    rows.append((label, j(name + "_relations.json"), cpu(name), 1e3 * cpu(name) / max(1, s["scans"])))
+print("Intel Research Lab, relations metric (Kuemmerle et al. 2009), %d relations (%d missing)"
+      % (rows[1][1]["used"], rows[1][1]["missing"]))
+print("%-30s %18s %18s %9s %8s" % ("method", "translation (m)", "rotation (deg)", "CPU s", "ms/scan"))
+for label, r, c, ms in rows:
+    extra = "%9.1f %8.2f" % (c, ms) if c is not None else "%9s %8s" % ("-", "-")
+    print("%-30s %7.3f +- %6.3f %7.3f +- %6.3f %s" % (label, r["trans_mean_m"], r["trans_std_m"], r["rot_mean_deg"],
+                                                    r["rot_std_deg"], extra))
+for label, tm, ts in (("scan matching (published)", 0.220, 0.296), ("GMapping RBPF (published)", 0.070, 0.083),
+                      ("graph mapping (published)", 0.031, 0.026)):
+    print("%-30s %7.3f +- %6.3f %18s" % (label, tm, ts, "-"))
+f = rows[1][1]["trans_mean_m"]
+print("slam_main defaults: target <= 0.031 m %s (%.3f m); CPU target <= 38 s on one core %s (%.1f s)"
+      % ("met" if f <= 0.031 else "NOT met", f, "met" if rows[1][2] <= 38 else "NOT met", rows[1][2]))
 PY

@@ -1,13 +1,14 @@
 #!/usr/bin/env bash
 # The corrected Intel Research Lab log (../shared/datasets/intel-corrected.log.gz, CARMEN; issues 4 and 5)
-# imported with carmen2lcm --odom-noise at two noise levels x three seeds, scored against its corrected
+# imported with carmen2lcm --odometry-noise at two noise levels x three seeds, scored against its corrected
 # poses (TRUE_POSE) with slam_eval (absolute trajectory error after aligning the start), each result
 # next to the same log's odometry error:
-#  (1) graph SLAM (build/bin/graph_slam: scan matching + pose graph + loop closing), default settings;
+#  (1) graph SLAM (slam_main --set slam.front_end=scan_match: scan matching + pose graph + loop closing),
+#      default settings otherwise;
 #      target: RMSE at least 5x smaller than odometry's;
 #  (2) Monte Carlo localization (slam_main --localization-only) in the map built from the corrected
 #      poses (slam_main --mapping-only --pose-channel TRUE_POSE); target: mean position error <= 10 cm;
-#  (3) with INTEL_PF_SLAM=1 also the particle-filter full SLAM of slam_main (slam.refine), for comparison.
+#  (3) with INTEL_PF_SLAM=1 also the particle-filter full SLAM of slam_main (slam.front_end=filter), for comparison.
 # Usage: scripts/intel_noise_benchmark.sh [BUILD_DIR (default build)] [WORK_DIR (default out/intel_noise)]
 set -euo pipefail
 ROOT="$(cd "$(dirname "$0")/.." && pwd)"
@@ -18,20 +19,19 @@ SHARED="${BOTLAB_SHARED_DIR:-$(dirname "$ROOT")/shared}"
 ILOG="$SHARED/datasets/intel-corrected.log.gz"
 [[ -f "$ILOG" ]] || { echo "intel_noise_benchmark: $ILOG not found" >&2; exit 1; }
 SLAM="$BUILD/bin/slam_main"
-GS="$BUILD/bin/graph_slam"
 EVAL="$BUILD/bin/slam_eval"
 C2L="$BUILD/bin/carmen2lcm"
 L2T="$BUILD/bin/log2tum"
-for t in "$SLAM" "$GS" "$EVAL" "$C2L" "$L2T"; do
+for t in "$SLAM" "$EVAL" "$C2L" "$L2T"; do
   [[ -x "$t" ]] || { echo "intel_noise_benchmark: $t is not built" >&2; exit 1; }
 done
 mkdir -p "$WORK"
 
-# Noise levels: carmen2lcm --odom-noise A1,A2,A3,A4 (PR table 5.6) plus its default drift (1% scale,
+# Noise levels: carmen2lcm --odometry-noise A1,A2,A3,A4 (PR table 5.6) plus its default drift (1% scale,
 # 0.005 rad/m heading bias). The Intel moves 0.55 m / 0.31 rad between scans, so even "low" gives
 # step errors of 0.1 m / 6 deg (median) and "high" 0.24 m / 12 deg, up to 1.7 m / 98 deg.
 # How these compare with the real robot: scripts/intel_odometry_noise.py fits the alphas to the raw Intel
-# odometry (graph_slam's trajectory on the raw bag as truth) and gives 0.0025,0.0049,0.0273,0.0027: its
+# odometry (the scan-matching SLAM trajectory on the raw bag as truth) and gives 0.0025,0.0049,0.0273,0.0027: its
 # heading noise per metre (alpha2) is half of "low"'s and a tenth of "high"'s. "real" is that fit; "high"
 # is a stress level ten times noisier in heading than the robot was.
 LEVELS=(low:0.01,0.01,0.01,0.01 real:0.0025,0.0049,0.0273,0.0027 high:0.05,0.05,0.05,0.05)
@@ -41,21 +41,20 @@ SEEDS=(1 2 3)
 #  - 10 cm cells and a 10 cm hit spread: the corrected poses are good to a few cm, not to 5 cm cells;
 #  - action noise alpha1..4 = 0.2: the synthetic odometry's error comes from the true motion's
 #    rot1/trans/rot2, which at the Intel's turns in place (2 cm, 30 deg) is up to 1.7 m and 60 deg in one
-#    step, while the filter sees the noisy reading; with alphas 0.05 (the generating values) the cloud
-#    misses such steps and 2 of 3 high-noise seeds diverge; 0.2 covers them;
-#  - 3000 particles: the wider cloud needs more particles to keep the estimate within 10 cm (1000: one
-#    high-noise seed at 27 cm mean).
+#    step, while the filter sees the noisy reading; alphas at the generating values let the cloud miss
+#    such steps; 0.2 covers them;
+#  - 3000 particles: the wider cloud needs more particles to keep the estimate within the 10 cm target.
 LOC=(--map-width 80 --map-height 80 --map-resolution 0.1 --set filter.sensor.sigma_hit_m=0.1
      --set filter.action.alpha1=0.2 --set filter.action.alpha2=0.2 --set filter.action.alpha3=0.2
      --set filter.action.alpha4=0.2 --num-particles 3000 --set particles_every_n_scans=0 --no-progress -q)
 # Particle-filter SLAM settings (section 3 only), as the earlier benchmark ran it.
 PF=(--map-width 80 --map-height 80 --map-resolution 0.1 --set filter.sensor.sigma_hit_m=0.1
     --set filter.action.alpha1=0.05 --set filter.action.alpha2=0.05 --set filter.action.alpha3=0.05
-    --set filter.action.alpha4=0.05 --set particles_every_n_scans=0 --no-progress -q --set slam.refine=true)
+    --set filter.action.alpha4=0.05 --set particles_every_n_scans=0 --no-progress -q)
 
-# score LABEL DIR LOG TARGET: one table row from slam_eval --json; TARGET is "ratio" or "mean10".
+# score LABEL DIR LOG TARGET [SLAM_EVAL FLAGS]: one table row from slam_eval --json; TARGET is "ratio" or "mean10".
 score() {
-  "$EVAL" "$2" --log "$3" --json > "$2/eval.json"
+  "$EVAL" "$2" --log "$3" --json "${@:5}" > "$2/eval.json"
   python3 - "$1" "$2/eval.json" "$4" <<'PY'
 import json, sys
 label, path, target = sys.argv[1], sys.argv[2], sys.argv[3]
@@ -72,17 +71,20 @@ PY
 for LEVEL in "${LEVELS[@]}"; do
   for SEED in "${SEEDS[@]}"; do
     N="${LEVEL%%:*}_$SEED"
-    "$C2L" --odom-noise "${LEVEL#*:}" --seed "$SEED" "$ILOG" "$WORK/$N.log" > /dev/null 2>&1
+    "$C2L" --odometry-noise "${LEVEL#*:}" --seed "$SEED" "$ILOG" "$WORK/$N.log" > /dev/null 2>&1
   done
 done
 
-echo "== (1) graph_slam on the corrected Intel log with synthetic odometry noise, vs the corrected poses"
+echo "== (1) slam_main scan_match on the corrected Intel log with synthetic odometry noise, vs the corrected poses"
 echo "   (start aligned; target: RMSE at least 5x smaller than odometry's)"
 for LEVEL in "${LEVELS[@]}"; do
   for SEED in "${SEEDS[@]}"; do
     N="${LEVEL%%:*}_$SEED"
-    "$GS" --log "$WORK/$N.log" --out "$WORK/${N}_graph" > "$WORK/${N}_graph.txt"
-    score "$N (${LEVEL#*:})" "$WORK/${N}_graph" "$WORK/$N.log" ratio
+    # Scored on the final optimised trajectory (what graph SLAM reports).
+    "$SLAM" --log "$WORK/$N.log" --out "$WORK/${N}_graph" --set slam.front_end=scan_match \
+      --set map.every_n_scans=0 --set particles_every_n_scans=0 --no-progress -q
+    score "$N (${LEVEL#*:})" "$WORK/${N}_graph" "$WORK/$N.log" ratio \
+      --trajectory "$WORK/${N}_graph/trajectory_optimized.tum"
   done
 done
 
@@ -102,7 +104,7 @@ for LEVEL in "${LEVELS[@]}"; do
 done
 
 if [[ "${INTEL_PF_SLAM:-0}" == 1 ]]; then
-  echo "== (3) particle-filter full SLAM (slam_main, slam.refine), for comparison (target as in 1)"
+  echo "== (3) particle-filter full SLAM (slam_main, slam.front_end=filter), for comparison (target as in 1)"
   for LEVEL in "${LEVELS[@]}"; do
     for SEED in "${SEEDS[@]}"; do
       N="${LEVEL%%:*}_$SEED"

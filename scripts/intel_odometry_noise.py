@@ -2,12 +2,12 @@
 """Calibrates the synthetic odometry noise of the corrected Intel benchmark against the real robot.
 
 Fits the alphas of the odometry motion model (Probabilistic Robotics table 5.6) to the raw Intel
-odometry, taking graph_slam's trajectory on the raw bag (0.068 m on the relations metric) as the truth.
+odometry, taking slam_main's scan-matching full SLAM trajectory on the raw bag as the truth.
 Steps are cut where the robot has moved 0.5 m or turned 0.3 rad, as the corrected CARMEN log is. The
 truth's own error inflates the fit a little, so the real odometry is at most this noisy.
 
-Usage: scripts/intel_odometry_noise.py ODOMETRY.tum GRAPH_SLAM_TRAJECTORY.tum
-       (both written by scripts/intel_benchmark.sh: OUT/odometry.tum, OUT/graph_slam/trajectory.tum)
+Usage: scripts/intel_odometry_noise.py ODOMETRY.tum SLAM_TRAJECTORY.tum
+       (both written by scripts/intel_benchmark.sh: OUT/odometry.tum, OUT/slam/trajectory_optimized.tum)
 """
 import math
 import sys
@@ -73,7 +73,7 @@ def main():
     print("raw odometry error per step: translation median %.3f m (95%% %.3f), heading median %.2f deg (95%% %.2f)"
           % (np.median(abs(e[:, 1])), np.percentile(abs(e[:, 1]), 95), math.degrees(np.median(abs(dth))),
              math.degrees(np.percentile(abs(dth), 95))))
-    print("fitted alphas (PR table 5.6): %.4f,%.4f,%.4f,%.4f   (carmen2lcm --odom-noise)" % (a1, a2, a3, a4))
+    print("fitted alphas (PR table 5.6): %.4f,%.4f,%.4f,%.4f   (carmen2lcm --odometry-noise)" % (a1, a2, a3, a4))
 
 
 if __name__ == "__main__":

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Limits study (issue 7 item 8): the maze explored with full SLAM under growing odometry error, until the map
+# Limits study: the maze explored with full SLAM under growing odometry error, until the map
 # breaks. For each scale k of the simulator's systematic odometry error (scale_odometry_error: 0 = perfect
 # calibration, 1 = the defaults: wheel radii +-0.1 %, wheelbase +1 %) and a matching slip, runs explore_bench
 # and keeps its map and trajectories (out/limits/WORLD/kK); then draws out/figures/explore_limits_WORLD.png (maps with the SLAM trajectory
@@ -27,7 +27,7 @@ for k in $scales; do
   d="$out/k$k"
   # slip grows with the calibration error (0.004 at k = 1)
   slip=$(python3 -c "print(0.004 * $k)")
-  "$bench" "$world" --odometry-error-scale "$k" --slip-sigma "$slip" --out "$d" --json "$d/result.json" -q || true
+  "$bench" "$world" --odometry-error-scale "$k" --set sim.odometry.slip_sigma="$slip" --out "$d" --json "$d/result.json" -q || true
 done
 name=$(basename "$world"); name=${name%.*}
 "$here/scripts/python.sh" "$here/scripts/plot_explore.py" limits --out "$here/out/figures/explore_limits_$name.png" --truth-world "$world" \

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Laptop side of the Mbot setup (issue 7 item 9): motion_planner (exploration by default) and the botgui viewer.
+# Laptop side of the Mbot setup: motion_planner (exploration by default) and the botgui viewer.
 # The robot runs scripts/mbot_robot.sh.
 #
 #   scripts/mbot_laptop.sh [--lcm-url URL] [--build DIR] [--goal-mode] [--no-gui]

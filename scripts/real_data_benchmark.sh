@@ -6,9 +6,9 @@
 #      figure), and as separate rows with the truth corrected from the motion alone (slam_eval): read at
 #      its lag measured against ODOMETRY (and the gyro), re-stamped at its constant frame rate, and its
 #      lag followed in 3 s windows; each start aligned and least-squares aligned (evo_ape -a).
-#      Then seeds 1-5 of the variants tried (scan stamp convention, slam.refine, mapping after motion,
-#      model parameters, particles).
-#  (b) the corrected Intel Research Lab log (CARMEN) imported with carmen2lcm --odom-noise at two noise
+#      Then seeds 1-5 of the variants tried (scan stamp convention, the scan-matching front end, mapping
+#      after motion, model parameters, particles).
+#  (b) the corrected Intel Research Lab log (CARMEN) imported with carmen2lcm --odometry-noise at two noise
 #      levels x three seeds: graph SLAM against the corrected poses (TRUE_POSE) next to odometry's error,
 #      and localization on the map built from the corrected poses; runs scripts/intel_noise_benchmark.sh.
 # Usage: scripts/real_data_benchmark.sh [BUILD_DIR (default build)] [WORK_DIR (default out/real_data)]
@@ -107,7 +107,7 @@ if [[ -f "$MLOG" && -f "$MMAP" ]]; then
   seeds_a "full SLAM, behind weight 0.25" --set filter.sensor.behind_weight=0.25
   seeds_a "full SLAM, behind weight 0 (before the fix)" --set filter.sensor.behind_weight=0
   seeds_a "full SLAM, 0.1, scans as if stamped at the start" "${REAL[@]}" --scan-start-offset 0
-  seeds_a "full SLAM, 0.1, slam.refine" "${REAL[@]}" --set slam.refine=true
+  seeds_a "full SLAM, 0.1, scan-matching front end" "${REAL[@]}" --set slam.front_end=scan_match
   seeds_a "full SLAM, 0.1, map after 10 cm / 0.1 rad of motion" "${REAL[@]}" --set slam.map_min_trans_m=0.1 --set slam.map_min_rot_rad=0.1
   seeds_a "full SLAM, 0.1, 1000 particles" "${REAL[@]}" --num-particles 1000
   seeds_a "full SLAM, 0.1, loop closure" "${REAL[@]}" --set loop.enabled=true

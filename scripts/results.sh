@@ -2,7 +2,7 @@
 # Reruns the benchmarks and writes docs/results.md: every figure in the docs comes from here, with the date,
 # the commit and the machine it was measured on. Nothing in that page is typed by hand.
 #   bash scripts/results.sh [--quick] [BUILD_DIR]
-# --quick leaves out the long runs (the Intel Research Lab log, exploration across seeds); the page says so.
+# --quick leaves out the long run (exploration across seeds); the page says so.
 # Real data (../shared, or BOTLAB_SHARED_DIR) is used when present, and its sections say when it is not.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -13,7 +13,7 @@ shared="${BOTLAB_SHARED_DIR:-$(pwd)/../shared}"
 work="$build/results"
 rm -rf "$work"
 mkdir -p "$work" docs
-tools=(slam_main slam_eval map_compare astar_test mapping_benchmark localization_benchmark)
+tools=(slam_main slam_eval map_compare astar_test mapping_benchmark localization_benchmark log2tum relations_error botgui)
 bash scripts/build.sh "$build" "${tools[@]}" >/dev/null
 say() { echo "results: $*" >&2; }
 
@@ -52,9 +52,14 @@ if [ -d "$shared/botlab/astar" ]; then
 fi
 
 # 4. Long runs.
-if [ $quick = 0 ] && [ -f "$shared/datasets/intel.orig.bag" ]; then
+if [ -f "$shared/datasets/intel.orig.bag" ]; then
   say "Intel Research Lab (scripts/intel_benchmark.sh)"
   bash scripts/intel_benchmark.sh "$build" "$work/intel" >"$work/intel.txt" 2>&1 || echo "FAILED" >>"$work/intel.txt"
+  # The map slam_main's defaults built, with their trajectory (SLAM_POSE, blue), as the viewer draws them.
+  if [ -s "$work/intel/filter/slam.log" ]; then
+    "$build/bin/botgui" --log "$work/intel/filter/slam.log" --png docs/results_intel.png --width 1200 \
+      --hide particles laser frontiers -q >/dev/null 2>&1 || rm -f docs/results_intel.png
+  fi
 fi
 if [ $quick = 0 ]; then
   say "exploration across seeds (scripts/explore_seeds.sh)"
@@ -122,7 +127,10 @@ def verbatim(title, path, note):
         print(note + "\n"); return
     print("```"); print(open(path).read().rstrip()); print("```\n")
 verbatim("Intel Research Lab (raw odometry), relations metric", f"{work}/intel.txt",
-         "Not run: " + ("`--quick`." if quick else f"no {shared}/datasets/intel.orig.bag."))
+         f"Not run: no {shared}/datasets/intel.orig.bag.")
+if os.path.exists(f"{work}/intel.txt") and os.path.exists("docs/results_intel.png"):
+    print("The map `slam_main` built with its defaults, and its trajectory (blue), drawn by `botgui --png`:\n")
+    print("![Intel Research Lab: slam_main's map and trajectory](results_intel.png)\n")
 verbatim("Exploration, every world at seeds 1-5", f"{work}/explore_seeds.txt",
          "Not run: `--quick`." if quick else "Not run.")
 EOF

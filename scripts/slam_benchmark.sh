@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Full SLAM speed and the accuracy-vs-particles trade (issue 5 item 6), on the shipped driving logs.
+# Full SLAM speed and the accuracy-vs-particles trade, on the shipped driving logs.
 # For each particle count and log: RUNS runs (seeds 1..RUNS) of slam_main (full SLAM, offline, one
 # thread); prints the medians of ms/scan (time inside the SLAM system: localization + mapping + the
 # outputs it records) and of the real-time factor (log duration / that time), and the median RMSE and

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Plot helpers for scripts/figures.sh (issue 5).
+"""Plot helpers for scripts/figures.sh.
 
   slam_plots.py errors EVAL_DIR OUT.png --title T
       position and heading error against time, one point per scan, from slam_eval's DIR/eval/truth.tum

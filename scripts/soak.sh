@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
-# The soak runs (issue 9, item 5): the simulator for 30 simulated minutes in the obstacle arena, driving
+# The soak runs: the simulator for 30 simulated minutes in the obstacle arena, driving
 # the obstacle circuit over and over, with full SLAM (SlamSystem building its own map, as slam_main runs
 # without a mode flag) and with localization (MCL on the true map, plus mapping from the estimates).
 # Prints the localization error per minute against the simulator's truth and the peak memory (VmHWM) at
 # minutes 5 and 30; writes soak_<mode>.json to the build directory. Exits non-zero when a run misses the
-# localization targets of issue 4 (mean <= 3 cm, max <= 10 cm).
+# localization targets (mean <= 3 cm, max <= 10 cm).
 # Usage: scripts/soak.sh [BUILD_DIR] [MINUTES] [MODES]     (defaults: build, 30, "slam localization")
 set -euo pipefail
 cd "$(dirname "$0")/.."

@@ -102,9 +102,9 @@ class Bag2LcmTest(unittest.TestCase):
         self.assertAlmostEqual(s.thetas[5], -math.pi / 2, places=5)
         # Below range_min, above range_max and NaN are no-returns.
         self.assertEqual([round(v, 3) for v in s.ranges], [1.0, 0.0, 2.0, 0.0, 0.0, 3.0])
-        # No time_increment: spread over the default 13.3 ms sweep; with one: i * time_increment.
+        # No time_increment: stamped at once; with one: i * time_increment.
         self.assertEqual(s.times[0], utime0)
-        self.assertEqual(s.times[5] - s.times[0], 13300)
+        self.assertEqual(s.times[5], utime0)
         s2 = ev[2][2]
         self.assertEqual(s2.times[5] - s2.times[0], 5000)
         _, ts, o = ev[1]

@@ -50,7 +50,7 @@ TEST(BagImport, IntelBagCountsBeamsAndStamps) {
   ASSERT_EQ(first.num_ranges, 180);
   EXPECT_NEAR(first.thetas[0], kPi / 2, 1e-5);
   EXPECT_NEAR(first.thetas[179], -kPi / 2, 1e-5);
-  EXPECT_GT(first.times[179] - first.times[0], 2000);  // a real sweep, kept by readers
+  EXPECT_EQ(first.times[179], first.times[0]);  // the bag has no time_increment: stamped at once
   EXPECT_GT(first.utime, int64_t{900000000} * 1000000);  // the original 2000s stamps
   for (float v : first.ranges) EXPECT_TRUE(v == 0.0f || (v > 0.0f && v <= 80.0f));
 

@@ -1,6 +1,6 @@
 // The real botlab logs (../shared/botlab/logs) read cleanly: every event of a known channel decodes as
 // its type, the scans convert with the beam counts DATA.md gives, and log_info prints their channels.
-// The real drive-square log against its motion capture (issues 4 and 5): how its scans are stamped,
+// The real drive-square log against its motion capture: how its scans are stamped,
 // how late its TRUE_POSE is (measured from the motion, independently of any estimator),
 // and localization on the course map and full SLAM from scratch against it, plain and corrected.
 #include <gtest/gtest.h>
@@ -179,9 +179,8 @@ std::vector<TimedPose> run_real(SlamMode mode, const std::string& out, const std
   p.mode = mode;
   p.particles_every_n_scans = 0;
   if (mode == SlamMode::kFullSlam) p.pf.num_particles = 300;  // slam_main's full-SLAM default
-  // This lidar reads the near wall ~0.2 m long after a 1 m drive toward it (SensorModelParams::
-  // behind_weight): full SLAM needs the tolerant inside response (RMSE 4.35 cm lag-followed; 9.8 cm with
-  // the simulator's symmetric default). config/slam_main_mbot.yaml.
+  // This lidar reads near walls long (SensorModelParams::behind_weight): full SLAM needs the tolerant
+  // inside response of config/slam_main_mbot.yaml, not the simulator's symmetric default.
   if (mode == SlamMode::kFullSlam) p.pf.sensor.behind_weight = 0.1;
   if (!map.empty()) p.localization_map = load_map(map);
   const RealLog log = read_real_log(shared_path(kRealLog));
@@ -302,9 +301,9 @@ TEST(BotlabLogs, RealLogLocalizesOnTheCourseMap) {
   if (!file_exists(shared_path(kRealLog)) || !file_exists(shared_path(kCourseMap))) GTEST_SKIP() << "no ../shared/botlab";
   const std::string dir = ::testing::TempDir() + "/real_loc";
   const RealErrors e = real_errors(run_real(SlamMode::kLocalizationOnly, dir, shared_path(kCourseMap)));
-  // Issue 4's target (mean <= 5 cm) is met against the truth read at its measured lag (4.6-4.8 cm over
-  // seeds 1-5) and with its lag followed in 3 s windows (4.4-4.5), not against the truth as logged
-  // (8.6-8.7 cm) nor re-stamped at its constant rate (5.6-5.8 cm).
+  // The localization target (mean <= 5 cm on this real log) is met against the truth read at its
+  // measured lag and with its lag followed in windows; the truth as logged is stamped late and charges
+  // that lag to the estimate, so it gets only looser bounds (the figures are in docs/results.md).
   EXPECT_LE(e.lagged.mean_m, 0.05);
   EXPECT_LE(e.followed.mean_m, 0.05);
   EXPECT_LT(e.restamped.mean_m, 0.062);
@@ -319,10 +318,9 @@ TEST(BotlabLogs, RealLogLocalizesOnTheCourseMap) {
 TEST(BotlabLogs, RealLogFullSlamFromScratch) {
   if (!file_exists(shared_path(kRealLog))) GTEST_SKIP() << "no ../shared/botlab";
   const RealErrors e = real_errors(run_real(SlamMode::kFullSlam, ::testing::TempDir() + "/real_slam"));
-  // Issue 5's target (RMSE <= 5 cm) is met only against the truth with its lag followed in 3 s windows
-  // (4.35-4.6 cm over seeds 1-5, odometry 6.3 on the same truth); MISSED against the truth as logged
-  // (12.2-12.4), at its measured constant lag (6.4-6.6) and re-stamped at its constant rate (6.3-6.5).
-  // (slam_system.cpp of 00:32 UTC, 13 Dec; its version of 23:50 gave 3.4-3.9, 5.8-6.1 and 5.2-6.0.)
+  // The full-SLAM target (RMSE <= 5 cm) is met only against the truth with its lag followed in windows
+  // (the motion capture's lag drifts); against the truth as logged, at a constant lag or re-stamped at a
+  // constant rate the bounds are looser, and SLAM must still beat odometry on the same truth.
   EXPECT_LE(e.followed.rmse_m, 0.05);
   EXPECT_LT(e.followed.rmse_m, e.odom_followed.rmse_m - 0.01);
   EXPECT_LT(e.restamped.rmse_m, 0.07);

@@ -1,6 +1,6 @@
 // The CARMEN import of the Intel Research Lab log (../shared/datasets/intel-corrected.log.gz): the
 // counts DATA.md gives, one scan decoded with the botlab convention, and graph SLAM on the import with
-// synthetic odometry noise beating that odometry (issue 5).
+// synthetic odometry noise beating that odometry.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -68,7 +68,7 @@ TEST(CarmenIntel, ImportCountsAndOneDecodedScan) {
   EXPECT_NEAR(s.thetas[0], kPi / 2, 1e-6);
   EXPECT_NEAR(s.thetas[90], 0.0, 1e-6);
   EXPECT_NEAR(s.thetas[179], -deg2rad(89.0), 1e-6);
-  EXPECT_NEAR(utime_to_seconds(s.end_utime() - s.start_utime()), 0.0133, 1e-4);  // kept, not respread
+  EXPECT_EQ(s.end_utime(), s.start_utime());  // half a turn stamped at once: instantaneous
   EXPECT_NEAR(im.truth.front().pose.x, 0.600266, 1e-5);
   EXPECT_NEAR(im.truth.front().pose.y, -0.0320327, 1e-5);
   EXPECT_NEAR(im.truth.front().pose.theta, -0.354665, 1e-5);
@@ -82,7 +82,7 @@ TEST(CarmenIntel, SyntheticOdometryIsSeededAndDrifts) {
   const std::string in = shared_path("datasets/intel-corrected.log.gz");
   if (!file_exists(in)) GTEST_SKIP() << in << " not present";
   const std::string a = ::testing::TempDir() + "/intel_odom_a.log", b = ::testing::TempDir() + "/intel_odom_b.log";
-  const std::string flags = " --odom-noise 0.01,0.001,0.01,0.001 --seed 4";
+  const std::string flags = " --odometry-noise 0.01,0.001,0.01,0.001 --seed 4";
   ASSERT_EQ(run_command(bin_path("carmen2lcm") + " " + in + " " + a + flags).status, 0);
   ASSERT_EQ(run_command(bin_path("carmen2lcm") + " " + in + " " + b + flags).status, 0);
   EXPECT_EQ(run_command("cmp -s " + a + " " + b).status, 0) << "same seed, different logs";
@@ -111,23 +111,26 @@ TEST(Carmen2lcm, ReportsBadLinesWithFileAndLine) {
   EXPECT_NE(r.output.find("LIDAR: 2 scans"), std::string::npos) << r.output;
   EXPECT_EQ(run_command(bin_path("carmen2lcm") + " --strict " + in + " " + out).status, 1);
   EXPECT_EQ(run_command(bin_path("carmen2lcm") + " /nonexistent.log.gz " + out).status, 1);
-  EXPECT_EQ(run_command(bin_path("carmen2lcm") + " --odom-noise 1,2 " + in + " " + out).status, 1);
+  EXPECT_EQ(run_command(bin_path("carmen2lcm") + " --odometry-noise 1,2 " + in + " " + out).status, 1);
 }
 
 // "The Intel import run completes and beats odometry": the import with low synthetic odometry noise
-// (scripts/intel_noise_benchmark.sh's "low" level, seed 1), graph_slam over its first 300 scans (a
-// third of the log, with loops: ~3 s in Release), scored like slam_eval (start aligned) against the
-// corrected poses. Issue 5's target: RMSE at least 5x smaller than odometry's (the full benchmark
-// gets 60-190x at this level; the high level does not meet it, see the README).
-TEST(CarmenIntel, GraphSlamOnNoisyImportBeatsOdometry) {
+// (scripts/intel_noise_benchmark.sh's "low" level, seed 1), slam_main's full SLAM with the
+// scan-matching front end over its first 300 scans (a third of the log, with loops), its final
+// optimised trajectory scored like slam_eval (start aligned) against the corrected poses. The target:
+// RMSE at least 5x smaller than odometry's.
+TEST(CarmenIntel, ScanMatchSlamOnNoisyImportBeatsOdometry) {
   const std::string in = shared_path("datasets/intel-corrected.log.gz");
   if (!file_exists(in)) GTEST_SKIP() << in << " not present";
   const std::string log = ::testing::TempDir() + "/intel_noisy.log", out = ::testing::TempDir() + "/intel_graph";
-  ASSERT_EQ(run_command(bin_path("carmen2lcm") + " --odom-noise 0.01,0.01,0.01,0.01 --seed 1 " + in + " " + log).status, 0);
-  const CommandResult r = run_command(bin_path("graph_slam") + " --log " + log + " --out " + out + " --max-scans 300");
+  ASSERT_EQ(run_command(bin_path("carmen2lcm") + " --odometry-noise 0.01,0.01,0.01,0.01 --seed 1 " + in + " " + log).status, 0);
+  const CommandResult r =
+      run_command(bin_path("slam_main") + " --log " + log + " --out " + out +
+                  " --max-scans 300 --set slam.front_end=scan_match"
+                  " --set map.every_n_scans=0 --no-progress");
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("300 scans"), std::string::npos) << r.output;
-  const std::vector<TimedPose> est = read_tum(out + "/trajectory.tum");
+  const std::vector<TimedPose> est = read_tum(out + "/trajectory_optimized.tum");
   ASSERT_EQ(est.size(), 300u);
   const Imported im = read_import(log);
   const TrajectoryErrors slam = trajectory_errors(est, im.truth);

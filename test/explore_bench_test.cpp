@@ -41,25 +41,24 @@ TEST(ExploreBench, ObstacleWithTruePosesMeetsTheTargets) {
 
 // A world larger than botlab's 10 m map (a 20 m x 14 m ring corridor): the map grows and exploration goes on
 // past the first map's edge, so with true poses it covers the whole ring and comes home. With the clipped 10 m
-// map it claimed COMPLETE at a sixth of the coverage (no frontier beyond the map's edge).
+// map it would claim COMPLETE early (no frontier beyond the map's edge).
 TEST(ExploreBench, RingCorridorLargerThanTheFirstMapIsExploredWithTruePoses) {
   const ExploreResult r = explore("ring_corridor", ExploreSlamMode::kTruth);
   expect_targets(r, 0.85);
 }
 
-// Full SLAM on the obstacle world: the targets (correlation ~0.91 measured since the worlds' walls are
-// 0.15 m thick; with one-cell walls the truth called the cells just behind a wall free and it was 0.82).
+// Full SLAM on the obstacle world: the Challenge's targets. The worlds' walls are thicker than a cell, so the
+// truth does not call the cells just behind a wall free (which range noise pushed through one-cell walls).
 TEST(ExploreBench, ObstacleFullSlamMeetsTheTargets) {
   const ExploreResult r = explore("obstacle", ExploreSlamMode::kFull);
   expect_targets(r, 0.85);
   EXPECT_GE(r.correlation_reachable, 0.85);
 }
 
-// The maze (9 m x 9 m, one long loop; ~400 simulated s, ~11 s wall in Release): full SLAM at the default
-// settings ends COMPLETE at home without getting stuck. What holds across seeds is checked here: the issue's
-// map targets (coverage 0.95, correlation 0.85, no contact) are met at the default seed 1 (0.984 / 0.917 / 0)
-// but not at seeds 2 and 3 (correlation 0.54 / 0.46: SLAM's map drifts in the corridors, README), so they
-// are printed, not asserted.
+// The maze (9 m x 9 m, one long loop): full SLAM at the default settings ends COMPLETE at home without
+// getting stuck. What holds across seeds is checked here; the map targets (coverage 0.95, correlation
+// 0.85, no contact) are not met at every seed (SLAM's map can drift in the corridors, docs/results.md), so
+// they are printed, not asserted.
 TEST(ExploreBench, MazeFullSlamCompletesAtHome) {
   const ExploreResult r = explore("maze", ExploreSlamMode::kFull);
   ASSERT_TRUE(r.completed) << r.final_state << ": " << r.reason;

@@ -1,4 +1,4 @@
-// Faults survived (issue 9, item 2), in-process with the simulator (sim/mbot_sim.hpp) driving the
+// Faults survived, in-process with the simulator (sim/mbot_sim.hpp) driving the
 // obstacle-arena circuit and Monte Carlo localization on the world's ground-truth map:
 //   - 20% of the scans dropped: still within the localization targets (mean <= 3 cm, max <= 10 cm);
 //   - odometry lost for two seconds: scans without odometry are skipped (the estimate is held), and the
@@ -10,6 +10,7 @@
 //   - the exploration restarted mid-run (a new Exploration on the current map) resumes toward a frontier.
 #include <signal.h>
 
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -17,7 +18,10 @@
 #include <thread>
 
 #include <gtest/gtest.h>
+#include <lcm/lcm-cpp.hpp>
+#include <lcmtypes/occupancy_grid_t.hpp>
 
+#include "common/lcm_subscribe.hpp"
 #include "planning/exploration.hpp"
 #include "planning/exploration_defaults.hpp"
 #include "planning/motion_planner.hpp"
@@ -47,7 +51,7 @@ struct ErrorStats {
 
 }  // namespace
 
-TEST(FaultsSurvived, TwentyPercentOfScansDropped) {
+TEST(FaultsSurvived, TwentyPercentOfScansDroppedLocalizationStaysWithinTheTargets) {
   SimRun run;
   ParticleFilter pf = make_filter(run);
   std::mt19937 rng(11);
@@ -73,7 +77,7 @@ TEST(FaultsSurvived, TwentyPercentOfScansDropped) {
   EXPECT_LE(err.max, kMaxTarget);
 }
 
-TEST(FaultsSurvived, OdometryLostForTwoSeconds) {
+TEST(FaultsSurvived, OdometryLostForTwoSecondsScansAreSkippedAndTheTargetsRegained) {
   SimRun run;
   const int64_t t0 = run.sim().utime() + 20'000'000;  // while driving the circuit
   const int64_t t1 = t0 + 2'000'000;
@@ -216,12 +220,28 @@ void stop_slam_main_with(int sig, const std::string& port) {
                     {}, slam_out);
   ASSERT_TRUE(slam.started());
   ASSERT_TRUE(botlab_test::wait_for_output(slam, slam_out, "Ctrl-C to stop")) << "slam_main never subscribed";
+  // The signal comes in the middle of the run, once slam_main has mapped some scans (counted by their
+  // SLAM_MAP messages), whatever the machine's speed; the player is stopped there.
+  lcm::LCM lcm(url);
+  ASSERT_TRUE(lcm.good());
+  std::atomic<int> maps{0};
+  CheckedSubscriber sub(lcm);
+  sub.subscribe<occupancy_grid_t>("SLAM_MAP", [&](const occupancy_grid_t&, const std::string&) { ++maps; });
+  std::atomic<bool> stop{false};
+  std::thread rx([&] {
+    while (!stop) lcm.handleTimeout(50);
+  });
   {
     ChildProcess player({"/usr/bin/lcm-logplayer", "--speed=4", "--regexp=^(LIDAR|TRUE_POSE)$", "--lcm-url=" + url, log},
                         {});
     ASSERT_TRUE(player.started());
-    std::this_thread::sleep_for(std::chrono::milliseconds(2500));  // ~10 s of the log; the player is killed here
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+    while (maps.load() < 20 && player.alive() && std::chrono::steady_clock::now() < deadline)
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    EXPECT_GE(maps.load(), 20) << "slam_main mapped too few scans before the log ended";
   }
+  stop = true;
+  rx.join();
   ASSERT_EQ(slam.wait_for(std::chrono::milliseconds(0)), -1) << "slam_main exited before the signal";
   slam.signal(sig);
   EXPECT_EQ(slam.wait_for(std::chrono::seconds(20)), 0) << "slam_main after signal " << sig;
@@ -239,8 +259,8 @@ void stop_slam_main_with(int sig, const std::string& port) {
 
 }  // namespace
 
-TEST(FaultsSurvived, SlamMainStoppedBySigintWritesOutputsAndExitsZero) { stop_slam_main_with(SIGINT, "7800"); }
-TEST(FaultsSurvived, SlamMainStoppedBySigtermWritesOutputsAndExitsZero) { stop_slam_main_with(SIGTERM, "7801"); }
+TEST(FaultsSurvived, SlamMainStoppedBySigintWritesOutputsAndExitsZero) { stop_slam_main_with(SIGINT, "7812"); }
+TEST(FaultsSurvived, SlamMainStoppedBySigtermWritesOutputsAndExitsZero) { stop_slam_main_with(SIGTERM, "7813"); }
 
 namespace {
 

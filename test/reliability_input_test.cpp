@@ -1,4 +1,4 @@
-// Bad input gets a clear error and nothing is lost (issue 9, item 1): map files, LCM logs, lidar
+// Bad input gets a clear error and nothing is lost: map files, LCM logs, lidar
 // messages and gzipped CARMEN files, each case through the project's one reader / entry check.
 #include <gtest/gtest.h>
 
@@ -121,8 +121,8 @@ TEST(MapFileInput, EmptyFile) {
 }
 
 TEST(MapFileInput, BadHeaders) {
-  EXPECT_TRUE(contains(map_error("0 0 abc 2 0.05\n1 1\n1 1\n"), "bad.map:1: bad header: width is not a number"));
-  EXPECT_TRUE(contains(map_error("0 0 2 2\n1 1\n1 1\n"), "bad.map:1: bad header: missing meters_per_cell"));
+  EXPECT_TRUE(contains(map_error("0 0 abc 2 0.05\n1 1\n1 1\n"), "bad.map:1: not a map file: bad header: width is not a number ('abc')"));
+  EXPECT_TRUE(contains(map_error("0 0 2 2\n1 1\n1 1\n"), "bad.map:1: not a map file: bad header: missing meters_per_cell"));
   EXPECT_TRUE(contains(map_error("0 0 2 2 0.05 7\n1 1\n1 1\n"), "found more"));
   EXPECT_TRUE(contains(map_error("0 0 2.5 2 0.05\n"), "must be integers"));
   EXPECT_TRUE(contains(map_error("nan 0 2 2 0.05\n"), "origin_x is not a number"));
@@ -428,7 +428,9 @@ TEST(ScanInput, ExtremeTimesNeitherOverflowNorPassThrough) {
   lidar_t m = lidar(3, 1000000, 1000);
   m.times = {std::numeric_limits<int64_t>::min(), 0, std::numeric_limits<int64_t>::max()};
   LaserScan s;
-  ASSERT_TRUE(scan_from_msg(m, {}, &s, nullptr));  // span "overflows": respread over the period
+  ScanImportParams full_turn;
+  full_turn.min_revolution_span_rad = 0.0;  // three beams stand for a whole revolution here
+  ASSERT_TRUE(scan_from_msg(m, full_turn, &s, nullptr));  // span "overflows": respread over the period
   EXPECT_EQ(s.times.front(), 1000000);
   EXPECT_EQ(s.times.back(), 1200000);
   m.utime = std::numeric_limits<int64_t>::max();

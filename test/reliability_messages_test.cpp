@@ -1,9 +1,9 @@
-// Messages that real robots send wrong (issue 9, item 1, messages), each replayed through SlamSystem
+// Messages that real robots send wrong, each replayed through SlamSystem
 // (slam_main's core) on a shipped simulator log that the test tampers with:
 //  - odometry that jumps by metres: from the middle of the log the ODOMETRY is shifted by about 5 m and
 //    turned (a driver restart that re-zeroes it, a reset by another process). The jump is not motion:
 //    it is taken as an odometry reset (counted, one warning), the particles are not teleported, and
-//    localization and full SLAM stay within the targets of issue 4 (mean <= 3 cm, max <= 10 cm) after
+//    localization and full SLAM stay within the localization targets (mean <= 3 cm, max <= 10 cm) after
 //    it. With the check off the same log loses the robot, which shows what the check guards against;
 //  - time going backwards: a stale ODOMETRY message and a LIDAR scan re-sent from 2 s earlier are
 //    ignored and counted, not fed to the filter as motion back in time;

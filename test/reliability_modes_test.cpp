@@ -1,4 +1,4 @@
-// The failure modes users of peer systems report (issue 9, item 6) that the exploration tests do not
+// The failure modes users of peer systems report that the exploration tests do not
 // already cover (those cover: unreachable gap retired, goal not switching, goal not inside an obstacle,
 // start in an obstacle margin):
 //   - a frontier goal inside the robot (set aside, not chased forever), and no frontier left at the end;

@@ -156,6 +156,37 @@ TEST(ReadersOnNonInputs, InProcessReadersThrowTheirOwnErrorNamingTheFile) {
   }
 }
 
+// A file of the wrong kind: the message says which kind was expected, names the file and line, and
+// copies none of the file's bytes.
+TEST(ReadersOnNonInputs, ToolsSayALogIsNotAMapAndATextFileIsNotALog) {
+  const std::string d = scratch("wrong_kind");
+  const std::string data = BOTLAB_DATA_DIR;
+  const std::string log = data + "/obstacle_10mx10m_5cm.log";
+  const std::string map = data + "/obstacle_10mx10m_5cm.map";
+  const std::string readme = std::string(BOTLAB_SOURCE_DIR) + "/README.md";
+  const std::string poses = data + "/astar/open_space_poses.txt";
+  struct Case {
+    std::vector<std::string> argv;
+    std::string path, message;
+  };
+  const std::vector<Case> cases = {
+      {{bin_path("slam_main"), "--log", readme, "--out", d + "/a"}, readme, readme + ": not an LCM log file"},
+      {{bin_path("slam_main"), "--localization-only", log, "--log", log, "--out", d + "/b"}, log,
+       log + ":1: not a map file: not a text file (byte 0x01 at offset 3)"},
+      {{bin_path("astar_test"), "--map", log, "--poses", poses}, log, log + ":1: not a map file"},
+      {{bin_path("map_compare"), log, map}, log, log + ":1: not a map file"},
+      {{bin_path("map_compare"), readme, map}, readme,
+       readme + ":1: not a map file: bad header: origin_x is not a number ('#')"},
+  };
+  for (const Case& c : cases) {
+    const ToolRun r = run_tool(c.argv, d);
+    expect_refused(r, c.path, c.argv[0] + " " + c.argv[1]);
+    EXPECT_NE(r.output.find(c.message), std::string::npos) << r.output;
+    for (const char ch : r.output)
+      EXPECT_TRUE(ch == '\n' || (ch >= 0x20 && ch < 0x7f)) << "unprintable byte in the output: " << r.output;
+  }
+}
+
 // A FIFO nobody writes to blocked open(2) for ever: now an empty input, refused at once.
 TEST(ReadersOnNonInputs, AFifoWithoutAWriterIsNoHang) {
   const std::string d = scratch("fifo");

@@ -1,5 +1,5 @@
 #pragma once
-// Test harness for the reliability tests (issue 9): the simulator driving a route in a world, handing
+// Test harness for the reliability tests: the simulator driving a route in a world, handing
 // out its scans one at a time with the odometry buffered so the caller can interpolate it at the scan's
 // start and end (as the SLAM node does), and the particle filter on the world's ground-truth map.
 // The caller decides what happens to each scan (drop it, cut the odometry, kidnap the filter).

@@ -1,4 +1,4 @@
-// slam_eval on bad input (issue 9's rule for issue 5's tool): an empty trajectory, a trajectory of another
+// slam_eval on bad input (inputs are checked where they enter, docs/design.md 3): an empty trajectory, a trajectory of another
 // log and a missing --trajectory file each end with a non-zero status and a message naming the file,
 // never a table of zeros.
 #include <gtest/gtest.h>

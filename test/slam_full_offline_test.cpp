@@ -28,7 +28,7 @@ SlamParams full_slam_params(bool loop_closure) {
 }
 }  // namespace
 
-// Issue 5 targets: trajectory RMSE <= 5 cm, max <= 12 cm, final map correlation >= 0.85.
+// Full-SLAM targets: trajectory RMSE <= 5 cm, max <= 12 cm, final map correlation >= 0.85.
 TEST(SlamFullOffline, ShippedLogsWithinTheTargets) {
   int found = 0;
   for (const char* name : {"obstacle_10mx10m_5cm", "drive_square_10mx10m_5cm"}) {

@@ -35,7 +35,7 @@ OfflineResult run(const std::string& log, const std::string& out_dir, const Slam
 }
 }  // namespace
 
-// Issue 4 targets: mean position error <= 3 cm, max <= 10 cm, mean heading error <= 1.5 degrees.
+// Localization targets: mean position error <= 3 cm, max <= 10 cm, mean heading error <= 1.5 degrees.
 TEST(SlamLocalizationOffline, ShippedLogsLocalizeWithinTheTargets) {
   int found = 0;
   for (const char* name : {"obstacle_10mx10m_5cm", "drive_square_10mx10m_5cm"}) {

@@ -25,7 +25,7 @@ using namespace botlab;
 namespace fs = std::filesystem;
 
 namespace {
-constexpr const char* kUrl = "udpm://239.255.76.67:7720?ttl=0";
+constexpr const char* kUrl = "udpm://239.255.76.67:7811?ttl=0";
 
 struct MapListener {
   std::atomic<int> count{0};
@@ -76,7 +76,6 @@ TEST(SlamMappingLive, LogplayerDrivesSlamMainAndTheMapMatchesOffline) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   slam.signal(SIGINT);
   EXPECT_EQ(slam.wait_for(std::chrono::seconds(20)), 0) << "slam_main after SIGINT";
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));
   stop = true;
   rx.join();
 

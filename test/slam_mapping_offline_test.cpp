@@ -54,10 +54,10 @@ TEST(SlamMappingOffline, RealDriveSquareLogAgainstTheCourseMap) {
   const OfflineResult r = map_log(log, dir);
   EXPECT_EQ(r.stats.scans_processed, 125);
   const MapComparison c = compare_maps(r.map, load_map(truth));
-  // Measured 0.50 with the defaults (0.59 with botlab's 3:1 and no hit depth). The beam end points
-  // agree with the course map's walls to a median of 3 cm, but that map (made by the course's SLAM,
+  // The beam end points agree with the course map's walls, but that map (made by the course's SLAM,
   // from another run) has walls 2-3 cells thick and knows most cells outside the arena as weakly free
-  // (-1) where this log's beams through the wall gaps hit. The 0.90 target is on the simulator logs.
+  // (-1) where this log's beams through the wall gaps hit, so the correlation is low by construction.
+  // The 0.90 target is on the simulator logs.
   EXPECT_GE(c.correlation, 0.45);
   EXPECT_GE(c.coverage, 0.95);
   EXPECT_LE(c.disagreement_share, 0.15);

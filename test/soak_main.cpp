@@ -1,4 +1,4 @@
-// soak: the long soak run (issue 9, item 5) as a program, for scripts/soak.sh. Prints the localization
+// soak: the long soak run as a program, for scripts/soak.sh. Prints the localization
 // error for every simulated minute, the peak (VmHWM) and current (VmRSS) memory at the chosen minutes,
 // and a JSON summary with --json. --mode localization (MCL on the true map, plus mapping) or slam (full
 // SLAM: SlamSystem building its own map).
@@ -67,7 +67,7 @@ int main(int argc, char** argv) {
     std::ofstream(json_path) << j.dump(2) << "\n";
   }
   const bool ok = !r.route_failed && r.mean_error_m <= 0.03 && r.max_error_m <= 0.10;
-  std::printf("%s: localization targets of issue 4 (mean <= 0.03 m, max <= 0.10 m), %s\n", ok ? "PASS" : "FAIL",
+  std::printf("%s: localization targets (mean <= 0.03 m, max <= 0.10 m), %s\n", ok ? "PASS" : "FAIL",
               botlab_test::soak_mode_name(p.mode));
   return ok ? 0 : 1;
 }

@@ -1,5 +1,5 @@
 #pragma once
-// The soak run (issue 9, item 5): the simulator drives the obstacle-arena circuit over and over while an
+// The soak run: the simulator drives the obstacle-arena circuit over and over while an
 // estimator tracks it, in one of two modes:
 //  - localization: Monte Carlo localization (on the world's ground-truth map) with a mapper building a
 //    map from the estimated poses;

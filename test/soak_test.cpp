@@ -1,6 +1,6 @@
-// Short soaks (issue 9, item 5): 2 simulated minutes of the obstacle-arena circuit, repeated, once with
+// Short soaks: 2 simulated minutes of the obstacle-arena circuit, repeated, once with
 // MCL (and mapping from the estimates) and once with full SLAM (SlamSystem building its own map). The
-// localization error stays within issue 4's targets every minute and the memory does not grow from
+// localization error stays within the localization targets every minute and the memory does not grow from
 // minute 1 to minute 2. The 30-minute runs are scripts/soak.sh (both modes).
 #include <cstdio>
 

@@ -12,6 +12,7 @@
 #include "botgui/draw.hpp"
 #include "botgui/lcm_log_replay.hpp"
 #include "common/atomic_file.hpp"
+#include "common/progress_bar.hpp"
 #include "common/time_utils.hpp"
 
 namespace botlab::gui {
@@ -24,11 +25,13 @@ std::string replace_extension(const std::string& path, const std::string& ext) {
   return path.substr(0, dot) + ext;
 }
 
-// The view at the end of the logs (the video keeps one view for all frames, so nothing jumps).
-ViewTransform final_view(const BotguiOptions& opt, const Renderer& renderer, cv::Size size) {
+// The view at the end of the logs (the video keeps one view for all frames, so nothing jumps), and the
+// time of the last event (for the progress bar).
+ViewTransform final_view(const BotguiOptions& opt, const Renderer& renderer, cv::Size size, int64_t* end_utime) {
   StateModel model;
   LogReplay replay(opt.logs, opt.channels, &model);
   replay.run_to_end();
+  *end_utime = replay.last_fed_utime();
   return fitted_view(model.state(), size, renderer.style(), opt.fit == "map", opt.layers.align_odometry);
 }
 
@@ -71,7 +74,8 @@ int write_png(const BotguiOptions& opt, Renderer& renderer, cv::Size size) {
 }
 
 int write_video(const BotguiOptions& opt, Renderer& renderer, cv::Size size) {
-  const ViewTransform view = final_view(opt, renderer, size);
+  int64_t t_end = 0;
+  const ViewTransform view = final_view(opt, renderer, size, &t_end);
   std::string path = opt.video;
   cv::VideoWriter writer(path, cv::VideoWriter::fourcc('m', 'p', '4', 'v'), opt.fps, size);
   if (!writer.isOpened()) {
@@ -90,16 +94,20 @@ int write_video(const BotguiOptions& opt, Renderer& renderer, cv::Size size) {
   cv::Mat canvas(size, CV_8UC3);
   int frames = 0;
   int64_t next = 0;
+  ProgressBar bar(!opt.quiet);
   for (int64_t t = t0; replay.next_time(&next); t += frame_us) {
     replay.run_until(t);
     renderer.draw(model.state(), view, opt.layers, Cursor{}, &canvas);
     writer.write(canvas);
     ++frames;
+    if (t_end > t0) bar.update(static_cast<double>(t - t0) / static_cast<double>(t_end - t0), frames, "frames");
   }
   renderer.draw(model.state(), view, opt.layers, Cursor{}, &canvas);  // the final state
   writer.write(canvas);
   ++frames;
   writer.release();
+  bar.update(1.0, frames, "frames");
+  bar.done();
   if (!opt.quiet) {
     std::printf("botgui: wrote %s (%dx%d, %d frames at %.1f fps, %.2f s of log)\n", path.c_str(), size.width,
                 size.height, frames, opt.fps, utime_to_seconds(replay.last_fed_utime() - t0));

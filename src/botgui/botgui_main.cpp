@@ -1,4 +1,5 @@
 // botgui: the viewer. Live (an OpenCV window on the LCM channels) or headless (--log ... --png/--video).
+// Its options are all per run (what to show, where to write it, how large): it has no configuration file.
 #include <iostream>
 
 #include <CLI/CLI.hpp>
@@ -15,7 +16,9 @@ int main(int argc, char** argv) {
       "With --log IN.log [--log SLAM.log ...] it renders headless: --png OUT.png (the state at the end, or\n"
       "at --at SECONDS from the first event) and/or --video OUT.mp4 (the whole log)."};
   add_lcm_url_flag(app, opt.lcm_url);
-  add_channel_flags(app, opt.channels);
+  add_channel_flags(app, opt.channels,
+                    {Channel::kLidar, Channel::kOdometry, Channel::kTruePose, Channel::kSlamPose, Channel::kSlamMap,
+                     Channel::kSlamParticles, Channel::kControllerPath, Channel::kExplorationStatus, Channel::kGoal});
   app.add_option("--log", opt.logs, "LCM log to render (repeat to merge logs by time)")->check(CLI::ExistingFile);
   app.add_option("--png", opt.png, "headless: write the state at the end (or --at) to this PNG");
   app.add_option("--video", opt.video, "headless: render the whole log to this video (mp4v; MJPG .avi fallback)");
@@ -31,7 +34,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> show, hide;
   app.add_option("--show", show, "layers to turn on: " + layer_names())->delimiter(',');
   app.add_option("--hide", hide, "layers to turn off (same names)")->delimiter(',');
-  app.add_flag("-q,--quiet", opt.quiet, "headless: no progress messages");
+  app.add_flag("-q,--quiet", opt.quiet, "headless: no progress bar or messages");
   CLI11_PARSE(app, argc, argv);
 
   for (const auto& name : show) {

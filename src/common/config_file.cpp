@@ -144,4 +144,14 @@ bool ConfigFlags::apply(ParamSchema& schema, const std::string& program) const {
   return print;
 }
 
+std::optional<int> ConfigFlags::exit_status(ParamSchema& schema, const std::string& program) const {
+  try {
+    if (apply(schema, program)) return 0;
+  } catch (const ConfigError& e) {
+    std::cerr << program << ": " << e.what() << "\n";
+    return 2;
+  }
+  return std::nullopt;
+}
+
 }  // namespace botlab

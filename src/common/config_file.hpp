@@ -3,6 +3,7 @@
 // ParamSchema ("control: {max_v: 0.4}" sets "control.max_v"). Unknown keys, wrong types and out-of-range
 // values are errors naming the file, line and key. config_text() writes the effective configuration with
 // every key, so `--print-config > my.yaml` gives a complete file to edit.
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -37,6 +38,9 @@ struct ConfigFlags {
   void add_to(CLI::App& app);
   // Throws ConfigError. `program` heads the printed file.
   bool apply(ParamSchema& schema, const std::string& program) const;
+  // apply() for a main(): the status to exit with now (0 after --print-config; 2 after a configuration error,
+  // said on stderr as "program: error"), or nothing when the program goes on.
+  std::optional<int> exit_status(ParamSchema& schema, const std::string& program) const;
 };
 
 }  // namespace botlab

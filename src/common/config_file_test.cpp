@@ -101,3 +101,27 @@ TEST(ConfigFile, NonTextAndMissingFilesAreErrorsNamingTheFile) {
 
 }  // namespace
 }  // namespace botlab
+
+namespace botlab {
+namespace {
+
+TEST(ConfigFlags, ExitStatusSaysWhenAMainStops) {
+  Outer o;
+  ParamSchema s = outer_schema(&o);
+  ConfigFlags flags;
+  flags.sets = {"inner.cells=7"};
+  EXPECT_FALSE(flags.exit_status(s, "test").has_value());  // goes on, with the key set
+  EXPECT_EQ(o.inner.cells, 7);
+  flags.sets = {"inner.cells=0"};
+  testing::internal::CaptureStderr();
+  EXPECT_EQ(flags.exit_status(s, "test"), 2);  // out of range: said, and exit 2
+  EXPECT_NE(testing::internal::GetCapturedStderr().find("test: --set inner.cells=0"), std::string::npos);
+  flags.sets.clear();
+  flags.print = true;
+  testing::internal::CaptureStdout();
+  EXPECT_EQ(flags.exit_status(s, "test"), 0);  // printed: exit 0
+  EXPECT_NE(testing::internal::GetCapturedStdout().find("cells: 7"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace botlab

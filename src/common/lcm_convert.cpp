@@ -3,9 +3,19 @@
 #include <algorithm>
 #include <cmath>
 
+#include "common/angles.hpp"
 #include "common/time_utils.hpp"
 
 namespace botlab {
+
+namespace {
+// The angle the beams sweep, summed over consecutive beams (wraps at +-pi do not count).
+double angular_span(const std::vector<float>& thetas) {
+  double sum = 0.0;
+  for (std::size_t i = 1; i < thetas.size(); ++i) sum += std::fabs(wrap_angle(static_cast<double>(thetas[i]) - thetas[i - 1]));
+  return sum;
+}
+}  // namespace
 
 bool scan_from_msg(const lidar_t& msg, const ScanImportParams& p, LaserScan* out, std::string* error) {
   const int n = msg.num_ranges;
@@ -46,7 +56,7 @@ bool scan_from_msg(const lidar_t& msg, const ScanImportParams& p, LaserScan* out
   // Differences in double: times from a corrupt message can be far enough apart to overflow int64.
   const double span = static_cast<double>(msg.times[n - 1]) - static_cast<double>(msg.times[0]);
   const bool respread = !monotonic || span < 1e6 * p.min_time_span_s || span > 4e6 * p.scan_period_s;
-  const double period_us = p.scan_period_s * 1e6;
+  const double period_us = respread && angular_span(out->thetas) < p.min_revolution_span_rad ? 0.0 : p.scan_period_s * 1e6;
   const double start = static_cast<double>(msg.utime) + p.start_offset_s * period_us;
   const double clock_offset = static_cast<double>(msg.times[0]) - static_cast<double>(msg.utime);
   if (!respread && std::fabs(clock_offset) <= 1e6 * p.max_clock_offset_s) {

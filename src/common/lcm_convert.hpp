@@ -14,7 +14,9 @@ namespace botlab {
 
 struct ScanImportParams {
   double min_range_m = 0.15;        // shorter ranges are inside the robot: no return
-  double max_range_m = 12.0;        // longer ranges: no return
+  // Longer ranges: no return. Beyond every indoor lidar's reach (RPLIDAR 12-18 m, Hokuyo 30 m), short of the
+  // 80 m a SICK reports for "nothing seen".
+  double max_range_m = 50.0;
   double scan_period_s = 0.2;       // one revolution; used when the message's times do not span the scan
   double min_time_span_s = 0.005;   // times spanning less than this (a scan stamped at once; real botlab
                                     // drivers: 0.2-3.5 ms) are respread; a SICK sweep (13 ms) is kept
@@ -25,6 +27,11 @@ struct ScanImportParams {
   // Beam times further than this from utime come from another clock (a sensor's own clock): they keep
   // their spacing but are moved so the first beam is at utime + start_offset_s * period.
   double max_clock_offset_s = 1.0;
+  // A scan stamped at once whose beams cover less than this angle (summed over consecutive beams) comes
+  // from a mirror scanner (SICK, Hokuyo: 180-270 degrees), whose sweep is a small part of the interval
+  // between the scans it sends: its beams all get utime, as GMapping and Cartographer assume for scans
+  // without beam times. A full turn (RPLIDAR, the simulator) is a revolution spread over the period.
+  double min_revolution_span_rad = 5.236;  // 300 degrees
 };
 
 // Checks and normalises a lidar_t. Returns false and sets *error when the message is unusable
@@ -39,7 +46,7 @@ lidar_t scan_to_msg(const LaserScan& scan);
 // event times, or receive times live): a driver cannot publish a revolution before its last beam, so
 // scans stamped at the START arrive at least one period later (relative to their utime) than the
 // odometry does over the same link; scans that arrive as early as the odometry are stamped at the END
-// (the real botlab drive-square log: 2.6 ms apart at best, for a 200 ms period). Comparing the two
+// (as in the real botlab drive-square log: far less than a period apart at best). Comparing the two
 // minimum latencies cancels the clocks' offset. Undecided when the odometry's latencies are all under
 // 1 ms (a log written with event time = utime: a simulator or an import) or too few messages.
 struct ScanStampCheck {

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 
+#include "common/angles.hpp"
 #include "common/lcm_convert.hpp"
 
 using namespace botlab;
@@ -44,6 +45,24 @@ TEST(ScanFromMsg, SpreadsTimesOfAScanStampedAtOnce) {
   EXPECT_EQ(s.times.front(), 5000000);
   EXPECT_EQ(s.times.back(), 5200000);
   for (size_t i = 1; i < s.times.size(); ++i) EXPECT_GT(s.times[i], s.times[i - 1]);
+}
+
+TEST(ScanFromMsg, APartialTurnStampedAtOnceIsInstantaneous) {
+  // A mirror scanner's 180 degrees (thetas decreasing, as a ROS LaserScan turned into the botlab's
+  // clockwise convention), all beams stamped with utime: its sweep is not the interval between scans.
+  lidar_t m = make_msg(181, 5000000, 0);
+  for (int i = 0; i < 181; ++i) m.thetas[i] = static_cast<float>(kPi / 2 - kPi * i / 180);
+  LaserScan s;
+  ASSERT_TRUE(scan_from_msg(m, {}, &s, nullptr));
+  for (int64_t t : s.times) EXPECT_EQ(t, 5000000);
+  // The same beams over a full turn are a revolution, spread over the period.
+  lidar_t full = make_msg(181, 5000000, 0);
+  ASSERT_TRUE(scan_from_msg(full, {}, &s, nullptr));
+  EXPECT_EQ(s.times.back(), 5200000);
+  // A partial turn wrapping at +-pi is measured across the wrap.
+  for (int i = 0; i < 181; ++i) m.thetas[i] = static_cast<float>(wrap_angle(kPi - 0.5 + 5.5 * i / 180));
+  ASSERT_TRUE(scan_from_msg(m, {}, &s, nullptr));
+  EXPECT_EQ(s.times.back(), 5200000);  // 5.5 rad: more than the 300-degree threshold
 }
 
 TEST(ScanFromMsg, RejectsEmptyAndInconsistentMessages) {

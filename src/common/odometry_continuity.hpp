@@ -18,7 +18,7 @@ struct OdometryContinuityParams {
   // A step is plausible up to max_speed * dt + allowance (translation) and max_turn_rate * dt +
   // allowance (rotation). Wheel odometry at 50 Hz moves millimetres between messages (the Mbot tops out
   // near 0.8 m/s and 4 rad/s), but imported logs are rougher: the corrected Intel log with
-  // carmen2lcm --odom-noise 0.05,... steps up to 0.9 m and 0.7 rad between messages stamped 10-20 ms
+  // carmen2lcm --odometry-noise 0.05,... steps up to 0.9 m and 0.7 rad between messages stamped 10-20 ms
   // apart. The allowances leave a margin over that, so only resets of metres (or of most of a turn)
   // trip the check; a 2 s odometry outage at full speed is still motion.
   double max_speed_mps = 2.0;

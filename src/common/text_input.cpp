@@ -157,4 +157,16 @@ std::string read_text_file(const std::string& path, const TextLimits& limits) {
   return text;
 }
 
+std::string quote_excerpt(const std::string& piece, std::size_t max_chars) {
+  std::string out;
+  for (const char ch : piece) {
+    const auto c = static_cast<unsigned char>(ch);
+    char shown[8] = {ch, '\0'};
+    if (c < 0x20 || c >= 0x7f || c == '\\') std::snprintf(shown, sizeof shown, "\\x%02x", c);
+    if (out.size() + std::strlen(shown) > max_chars) return "'" + out + "'...";
+    out += shown;
+  }
+  return "'" + out + "'";
+}
+
 }  // namespace botlab

@@ -70,4 +70,9 @@ class LineReader {
 // The whole of a text file, bounded by limits.max_total_bytes (and checked like LineReader).
 std::string read_text_file(const std::string& path, const TextLimits& limits = {});
 
+// A piece of an input for an error message, in single quotes: printable ASCII as is, every other byte
+// (and the backslash) as \xNN, at most `max_chars` characters between the quotes, "..." after when cut. An error must never copy a binary file's
+// bytes (or a megabyte token) to the terminal.
+std::string quote_excerpt(const std::string& piece, std::size_t max_chars = 24);
+
 }  // namespace botlab

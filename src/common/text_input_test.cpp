@@ -91,3 +91,10 @@ TEST(TextInput, AFifoWithoutAWriterIsAnEmptyInputNotAHang) {
   EXPECT_EQ(read_text_file(fifo), "");
   ::unlink(fifo.c_str());
 }
+
+TEST(TextInput, AnExcerptIsShortAndPrintable) {
+  EXPECT_EQ(quote_excerpt("abc"), "'abc'");
+  EXPECT_EQ(quote_excerpt(std::string("a\x01\xff\\", 4)), "'a\\x01\\xff\\x5c'");
+  EXPECT_EQ(quote_excerpt(std::string(100, 'x'), 5), "'xxxxx'...");
+  EXPECT_EQ(quote_excerpt(""), "''");
+}

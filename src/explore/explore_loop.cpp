@@ -130,9 +130,15 @@ ExploreResult ExploreLoop::run() {
   const int64_t t_max = t0 + seconds_to_utime(p_.max_sim_s);
   const int64_t tail = seconds_to_utime(p_.tail_s);
   handle(ex_.update(t0, nullptr, nullptr), t0);  // the first status: INITIALIZING
+  const int64_t progress_period = seconds_to_utime(1.0);
+  int64_t next_progress = t0 + progress_period;
   for (int64_t t = t0 + dt; t <= t_max; t += dt) {
     sim_.step_to(t);
     feed_sim_outputs();
+    if (taps_.progress && t >= next_progress) {
+      taps_.progress(utime_to_seconds(t - t0), to_string(ex_.status().state), r_.scans);
+      next_progress += progress_period;
+    }
     const ControllerOutput c = controller_.step(t);
     sim_.set_command(c.v, c.w);
     if (finish_utime_ >= 0 && t >= finish_utime_ + tail) break;

@@ -84,6 +84,8 @@ struct ExploreTaps {
   std::function<void(const occupancy_grid_t&)> slam_map;   // every log_map_period_s, and the final map
   std::function<void(const robot_path_t&)> path;
   std::function<void(const exploration_status_t&)> status;
+  // Once per simulated second, for a progress display: the simulated seconds, the exploration state, the scans.
+  std::function<void(double sim_s, const std::string& state, int scans)> progress;
 };
 
 class ExploreLoop {

@@ -3,15 +3,21 @@
 // Exploration time: from the simulator's first TRUE_POSE (the simulator starts last, when the planner already
 // publishes INITIALIZING) to the first EXPLORATION_STATUS with STATUS_COMPLETE, on the messages' own (simulated)
 // clock. Map measures: the last SLAM_MAP against TRUTH.map. Final distance: the last TRUE_POSE to (0,0).
+// Pose error: each SLAM_POSE against TRUE_POSE interpolated to its time (docs/design.md 7, without the start
+// alignment: both start at the origin); the final error is the last estimate's, so the max includes it.
+// Wall time: the span of the logger's receive stamps over the same TRUE_POSEs as the simulated time.
 // Collisions are not in the log: the script counts the simulator's reports and passes --collisions.
 #include <cmath>
 #include <fstream>
 #include <iostream>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 #include <lcmtypes/exploration_status_t.hpp>
+#include <lcmtypes/lidar_t.hpp>
 #include <lcmtypes/occupancy_grid_t.hpp>
 #include <lcmtypes/pose_xyt_t.hpp>
+#include <lcmtypes/robot_path_t.hpp>
 
 #include "common/atomic_file.hpp"
 #include "common/channels.hpp"
@@ -23,6 +29,7 @@
 #include "slam/map_file.hpp"
 #include "slam/map_metrics.hpp"
 #include "slam/occupancy_grid_msg.hpp"
+#include "slam/trajectory_metrics.hpp"
 
 int main(int argc, char** argv) {
   using namespace botlab;
@@ -42,14 +49,21 @@ int main(int argc, char** argv) {
   OccupancyGrid truth, map;
   bool have_map = false, have_true = false, have_slam = false;
   int64_t first_true = -1, last_true = 0, complete_utime = -1, failed_utime = -1;
+  int64_t first_true_logged = 0, last_true_logged = 0;  // the logger's (wall clock) stamps
   int8_t last_state = 0;
   TimedPose prev_true{}, last_slam{};
+  std::vector<TimedPose> true_traj, slam_traj;
   try {
     truth = load_map(truth_path);
     LogReader reader(log_path);
-    reader.on<pose_xyt_t>(ch.true_pose, [&](const pose_xyt_t& m, int64_t) {
+    reader.on<pose_xyt_t>(ch.true_pose, [&](const pose_xyt_t& m, int64_t logged) {
       const TimedPose p = timed_pose_from_msg(m);
-      if (first_true < 0) first_true = p.utime;
+      if (first_true < 0) {
+        first_true = p.utime;
+        first_true_logged = logged;
+      }
+      last_true_logged = logged;
+      true_traj.push_back(p);
       if (have_true) r.distance_driven_m += std::hypot(p.pose.x - prev_true.pose.x, p.pose.y - prev_true.pose.y);
       prev_true = p;
       have_true = true;
@@ -57,8 +71,11 @@ int main(int argc, char** argv) {
     });
     reader.on<pose_xyt_t>(ch.slam_pose, [&](const pose_xyt_t& m, int64_t) {
       last_slam = timed_pose_from_msg(m);
+      slam_traj.push_back(last_slam);
       have_slam = true;
     });
+    reader.on<lidar_t>(ch.lidar, [&](const lidar_t&, int64_t) { ++r.scans; });
+    reader.on<robot_path_t>(ch.controller_path, [&](const robot_path_t&, int64_t) { ++r.paths; });
     reader.on<occupancy_grid_t>(ch.slam_map, [&](const occupancy_grid_t& m, int64_t) {
       std::string err;
       if (grid_from_msg(m, &map, &err)) have_map = true;
@@ -83,6 +100,7 @@ int main(int argc, char** argv) {
   const int64_t end = r.completed ? complete_utime : (failed_utime >= 0 ? failed_utime : last_true);
   r.exploration_time_s = utime_to_seconds(end - first_true);
   r.sim_time_s = utime_to_seconds(last_true - first_true);
+  r.wall_time_s = utime_to_seconds(last_true_logged - first_true_logged);
   const MapComparison mc = compare_maps(map, truth);
   r.coverage = mc.coverage;
   r.correlation = mc.correlation;
@@ -96,7 +114,13 @@ int main(int argc, char** argv) {
   if (have_slam) {
     r.final_slam = last_slam.pose;
     r.final_slam_distance_m = std::hypot(last_slam.pose.x, last_slam.pose.y);
-    r.final_pose_error_m = distance(last_slam.pose, prev_true.pose);
+    TrajectoryErrorParams ep;
+    ep.align_start = false;
+    const TrajectoryErrors errors = trajectory_errors(slam_traj, true_traj, ep);
+    if (!errors.per_pose.empty()) {
+      r.final_pose_error_m = errors.per_pose.back().position_m;
+      r.max_pose_error_m = errors.stats.max_m;
+    }
   }
   if (!json_path.empty()) {
     try {

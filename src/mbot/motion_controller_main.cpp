@@ -39,12 +39,7 @@ int main(int argc, char** argv) {
                  "a pose holds for its utime plus this (s); default: 0.2 on the SLAM pose channel (SLAM_POSE "
                  "carries its scan's start time but estimates the scan's end), 0 on any other --pose-channel");
   CLI11_PARSE(app, argc, argv);
-  try {
-    if (config.apply(schema, "motion_controller")) return 0;
-  } catch (const ConfigError& e) {
-    std::cerr << "motion_controller: " << e.what() << "\n";
-    return 2;
-  }
+  if (const auto status = config.exit_status(schema, "motion_controller")) return *status;
   const bool slam = opt.pose_channel.empty() || opt.pose_channel == opt.channels.slam_pose;
   p.pose_time_offset_s = pose_offset >= 0.0 ? pose_offset : (slam ? 0.2 : 0.0);
   opt.lcm_url = resolve_lcm_url(url);

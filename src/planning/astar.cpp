@@ -4,6 +4,9 @@
 #include <cmath>
 #include <cstdio>
 
+#include "common/grid_components.hpp"
+#include "common/nearest_cell.hpp"
+
 namespace botlab {
 
 namespace {
@@ -118,36 +121,11 @@ void AStarPlanner::rebuild_cost_table() {
 }
 
 // Regions of traversable cells. A diagonal move needs both orthogonal neighbours traversable, so it
-// never joins cells that are not already 4-connected: the regions are the 4-connected components,
-// found by one raster pass of union-find (path halving) and a flattening pass.
+// never joins cells that are not already 4-connected: the regions are the 4-connected components.
 void AStarPlanner::label_components() {
   const GridGeometry& geo = distances_.geometry();
-  const int w = geo.width, h = geo.height;
-  std::vector<int32_t>& root = component_;
-  root.assign(geo.num_cells(), -1);
-  auto find = [&root](int32_t i) {
-    while (root[i] != i) {
-      root[i] = root[root[i]];
-      i = root[i];
-    }
-    return i;
-  };
-  auto unite = [&](int32_t a, int32_t b) {
-    a = find(a);
-    b = find(b);
-    if (a != b) root[std::max(a, b)] = std::min(a, b);
-  };
-  for (int y = 0; y < h; ++y) {
-    for (int x = 0; x < w; ++x) {
-      const int32_t i = y * w + x;
-      if (step_factor_[i] <= 0.0f) continue;
-      root[i] = i;
-      if (x > 0 && step_factor_[i - 1] > 0.0f) unite(i, i - 1);
-      if (y > 0 && step_factor_[i - w] > 0.0f) unite(i, i - w);
-    }
-  }
-  for (int32_t i = 0; i < static_cast<int32_t>(root.size()); ++i)
-    if (root[i] >= 0) root[i] = root[root[i]];  // roots have smaller indices: one pass flattens
+  botlab::label_components(geo, Connectivity::kFour,
+                           [this, w = geo.width](int x, int y) { return step_factor_[y * w + x] > 0.0f; }, &component_);
 }
 
 void AStarPlanner::heap_sift_up(std::size_t i) {
@@ -225,22 +203,9 @@ PlanStatus AStarPlanner::check_endpoint(double wx, double wy, bool is_start, Cel
 
 bool AStarPlanner::recover(double wx, double wy, CellIndex* cell) const {
   const GridGeometry& geo = distances_.geometry();
-  const int reach = static_cast<int>(std::ceil(params_.start_recovery_radius_m / geo.meters_per_cell));
-  const CellIndex c0 = *cell;
-  double best = params_.start_recovery_radius_m;
-  bool found = false;
-  for (int y = c0.y - reach; y <= c0.y + reach; ++y) {
-    for (int x = c0.x - reach; x <= c0.x + reach; ++x) {
-      if (!traversable(x, y)) continue;
-      const double d = std::hypot(geo.cell_center_x(x) - wx, geo.cell_center_y(y) - wy);
-      if (d <= best) {
-        best = d;
-        *cell = {x, y};
-        found = true;
-      }
-    }
-  }
-  return found;
+  return nearest_cell(geo, geo.world_to_grid_x(wx), geo.world_to_grid_y(wy),
+                      params_.start_recovery_radius_m / geo.meters_per_cell,
+                      [this](int x, int y) { return traversable(x, y); }, cell, NearestTie::kLast);
 }
 
 PlanResult AStarPlanner::plan(double sx, double sy, double gx, double gy) {

@@ -28,12 +28,13 @@
 #include "common/grid_geometry.hpp"
 #include "common/param_schema.hpp"
 #include "planning/obstacle_distance_grid.hpp"
+#include "planning/robot_radius.hpp"
 #include "slam/occupancy_grid.hpp"
 
 namespace botlab {
 
 struct AStarParams {
-  double robot_radius_m = 0.1;            // cells at most this far from an obstacle are never entered (botlab: 0.1)
+  double robot_radius_m = kRobotRadiusM;  // cells at most this far from an obstacle are never entered
   double obstacle_cost_distance_m = 0.3;  // D: cells nearer than this to an obstacle cost extra
   double obstacle_cost_weight = 1.0;      // w: extra cost at the radius, as a share of the step length; 0 = off
   double obstacle_cost_exponent = 2.0;    // e: shape of the penalty between the radius and D

@@ -1,4 +1,4 @@
-// Unit tests of the A* planner (the file name astar_test.cpp is botlab's case runner).
+// Unit tests of the A* planner (astar_test, from astar_test_main.cpp, is botlab's case runner).
 #include "planning/astar.hpp"
 
 #include <cmath>

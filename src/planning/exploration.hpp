@@ -54,7 +54,7 @@ struct ExplorationParams {
   FrontierParams frontiers;       // detection, safety radius and goal search (see frontiers.hpp)
   // The obstacle distances for the frontier search and the path check. Unknown counts as an obstacle,
   // as in the planner (botlab), so frontier goals are goals the planner accepts.
-  DistanceFieldParams distance{0, true, 1e9f};
+  DistanceFieldParams distance{.occupied_threshold = 0, .unknown_is_obstacle = true};
 
   // Target choice (explore_lite's cost): cost = cost_weight * path_cost_m - gain_weight * length_m,
   // lowest first. Path cost is the Dijkstra cost over safe cells (the A* cost without penalties).

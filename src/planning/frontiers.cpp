@@ -6,6 +6,9 @@
 #include <queue>
 #include <utility>
 
+#include "common/grid_components.hpp"
+#include "common/nearest_cell.hpp"
+
 namespace botlab {
 namespace {
 
@@ -45,32 +48,9 @@ std::vector<std::size_t> frontier_cells(const std::vector<CellClass>& cls, const
 // `sizes` with each label's cell count.
 std::vector<int32_t> label_unknown_regions(const std::vector<CellClass>& cls, const GridGeometry& g,
                                            std::vector<int>* sizes) {
-  std::vector<int32_t> label(cls.size(), -1);
-  std::vector<uint32_t> queue;
-  queue.reserve(1024);
-  sizes->clear();
-  for (std::size_t seed = 0; seed < cls.size(); ++seed) {
-    if (cls[seed] != CellClass::kUnknown || label[seed] >= 0) continue;
-    const int32_t id = static_cast<int32_t>(sizes->size());
-    int count = 0;
-    queue.clear();
-    queue.push_back(static_cast<uint32_t>(seed));
-    label[seed] = id;
-    for (std::size_t head = 0; head < queue.size(); ++head) {
-      const CellIndex c = g.cell_of_index(queue[head]);
-      ++count;
-      for (int k = 0; k < 4; ++k) {
-        const int nx = c.x + kDx8[k], ny = c.y + kDy8[k];
-        if (!g.contains(nx, ny)) continue;
-        const std::size_t ni = g.index(nx, ny);
-        if (cls[ni] == CellClass::kUnknown && label[ni] < 0) {
-          label[ni] = id;
-          queue.push_back(static_cast<uint32_t>(ni));
-        }
-      }
-    }
-    sizes->push_back(count);
-  }
+  std::vector<int32_t> label;
+  label_components(
+      g, Connectivity::kFour, [&](int x, int y) { return cls[g.index(x, y)] == CellClass::kUnknown; }, &label, sizes);
   return label;
 }
 
@@ -104,18 +84,8 @@ bool is_safe(const std::vector<CellClass>& cls, const DistanceField& dist, std::
 // The nearest safe free cell to `c` (Euclidean) within radius_cells, or false when there is none.
 bool nearest_safe_cell(const std::vector<CellClass>& cls, const DistanceField& dist, const GridGeometry& g,
                        CellIndex c, int radius_cells, float safe_m, CellIndex* out) {
-  long best = -1;
-  for (int dy = -radius_cells; dy <= radius_cells; ++dy) {
-    for (int dx = -radius_cells; dx <= radius_cells; ++dx) {
-      const long d2 = static_cast<long>(dx) * dx + static_cast<long>(dy) * dy;
-      if (d2 > static_cast<long>(radius_cells) * radius_cells || (best >= 0 && d2 >= best)) continue;
-      const int x = c.x + dx, y = c.y + dy;
-      if (!g.contains(x, y) || !is_safe(cls, dist, g.index(x, y), safe_m)) continue;
-      best = d2;
-      *out = {x, y};
-    }
-  }
-  return best >= 0;
+  return nearest_cell(
+      g, c, radius_cells, [&](int x, int y) { return is_safe(cls, dist, g.index(x, y), safe_m); }, out);
 }
 
 // Searches outward from the frontier for the nearest cell the robot can reach (a cell of the reach map:
@@ -246,30 +216,15 @@ std::vector<std::size_t> find_frontier_cells(const OccupancyGrid& map, const Fro
 
 std::vector<std::vector<std::size_t>> group_frontier_cells(const GridGeometry& g,
                                                            const std::vector<std::size_t>& cells) {
-  // Mark frontier cells in a flat array, then BFS over 8-neighbours; -1 = frontier cell not yet grouped.
-  std::vector<int32_t> mark(g.num_cells(), -2);
-  for (std::size_t i : cells) mark[i] = -1;
-  std::vector<std::vector<std::size_t>> groups;
-  for (std::size_t seed : cells) {
-    if (mark[seed] != -1) continue;
-    const int32_t id = static_cast<int32_t>(groups.size());
-    std::vector<std::size_t> group{seed};
-    mark[seed] = id;
-    for (std::size_t head = 0; head < group.size(); ++head) {
-      const CellIndex c = g.cell_of_index(group[head]);
-      for (int k = 0; k < 8; ++k) {
-        const int nx = c.x + kDx8[k], ny = c.y + kDy8[k];
-        if (!g.contains(nx, ny)) continue;
-        const std::size_t ni = g.index(nx, ny);
-        if (mark[ni] == -1) {
-          mark[ni] = id;
-          group.push_back(ni);
-        }
-      }
-    }
-    std::sort(group.begin(), group.end());
-    groups.push_back(std::move(group));
-  }
+  std::vector<uint8_t> is_frontier(g.num_cells(), 0);
+  for (std::size_t i : cells) is_frontier[i] = 1;
+  std::vector<int32_t> label;
+  const int n = label_components(
+      g, Connectivity::kEight, [&](int x, int y) { return is_frontier[g.index(x, y)] != 0; }, &label);
+  // Groups in the order of their first cell, each in increasing index order.
+  std::vector<std::vector<std::size_t>> groups(n);
+  for (std::size_t i = 0; i < label.size(); ++i)
+    if (label[i] >= 0) groups[label[i]].push_back(i);
   return groups;
 }
 

@@ -11,6 +11,7 @@
 
 #include "common/grid_geometry.hpp"
 #include "common/pose.hpp"
+#include "planning/robot_radius.hpp"
 #include "slam/distance_field.hpp"
 #include "slam/occupancy_grid.hpp"
 
@@ -34,7 +35,7 @@ struct FrontierParams {
   int min_unknown_region_cells = 12;
   // Safety: a cell is safe for the robot when its obstacle distance (centre to the nearest obstacle
   // cell centre) is at least robot_radius_m + safety_margin_m.
-  double robot_radius_m = 0.10;
+  double robot_radius_m = kRobotRadiusM;  // the planner's (robot_radius.hpp)
   double safety_margin_m = 0.05;
   // The goal search spreads from the frontier over free cells at least goal_search_clearance_m from walls
   // (the robot's body fits; the unknown may be near) to the nearest reachable safe cell, at most

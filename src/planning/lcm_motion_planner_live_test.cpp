@@ -80,9 +80,11 @@ void expect_safe_path(const std::vector<robot_path_t>& paths) {
   EXPECT_TRUE(s.safe) << s.problem;
 }
 
-TEST(MotionPlannerLive, GoalFromTheGoalChannel) { expect_safe_path(drive(7730, true, {})); }
+TEST(MotionPlannerLive, GoalFromTheGoalChannelGetsASafePath) { expect_safe_path(drive(7730, true, {})); }
 
-TEST(MotionPlannerLive, GoalFromTheCommandLine) { expect_safe_path(drive(7731, false, {"--goal", "3.5", "0.5"})); }
+TEST(MotionPlannerLive, GoalFromTheCommandLineGetsASafePath) {
+  expect_safe_path(drive(7731, false, {"--goal", "3.5", "0.5"}));
+}
 
 }  // namespace
 }  // namespace botlab

@@ -20,8 +20,6 @@ int main(int argc, char** argv) {
   std::string url_flag;
   MotionPlannerRunOptions opt;
   MotionPlannerParams params;
-  // One robot radius for goals and exploration: the Mbot's disc plus most of half a cell (exploration_defaults.hpp).
-  params.astar.robot_radius_m = kExploreRobotRadiusM;
   ExplorationRunOptions xopt;
   ExploreSettings xs = default_explore_settings();
   ParamSchema schema = motion_planner_param_schema(&params);
@@ -46,12 +44,7 @@ int main(int argc, char** argv) {
   app.add_flag("--exit-when-done", xopt.exit_when_done, "--explore: exit after COMPLETE (0) or FAILED (3)")->group("Exploration");
   app.add_option("--team-number", xopt.team_number, "--explore: exploration_status_t.team_number")->group("Exploration");
   CLI11_PARSE(app, argc, argv);
-  try {
-    if (config.apply(schema, "motion_planner")) return 0;
-  } catch (const ConfigError& e) {
-    std::cerr << "motion_planner: " << e.what() << "\n";
-    return 2;
-  }
+  if (const auto status = config.exit_status(schema, "motion_planner")) return *status;
   if (explore) {
     // Exploration plans with the same A* settings; its frontier goals use the same robot radius.
     xs.planner = params;

@@ -28,7 +28,7 @@ TEST(ObstacleDistanceGrid, MatchesBruteForceOnRandomGrids) {
     OccupancyGrid g = random_grid(23, 17, 0.05, 2, 4, seed);
     g(3, 3) = kUnknownCell;
     for (bool unknown : {false, true}) {
-      ObstacleDistanceGrid d(ObstacleDistanceParams{0, unknown});
+      ObstacleDistanceGrid d(ObstacleDistanceParams{.occupied_threshold = 0, .unknown_is_obstacle = unknown});
       ASSERT_TRUE(d.update(g));
       for (int y = 0; y < g.height(); ++y)
         for (int x = 0; x < g.width(); ++x)
@@ -59,7 +59,7 @@ TEST(ObstacleDistanceGrid, RecomputesOnlyWhenObstaclesChange) {
   EXPECT_TRUE(d.update(g));
   EXPECT_NEAR(d(15, 3), 0.05, 1e-6);
   // New parameters force a recomputation even for the same map.
-  d.set_params(ObstacleDistanceParams{0, false});
+  d.set_params(ObstacleDistanceParams{.occupied_threshold = 0, .unknown_is_obstacle = false});
   EXPECT_TRUE(d.update(g));
   EXPECT_GT(d(15, 3), 0.05);
   EXPECT_FALSE(d.update(g));

@@ -1,8 +1,8 @@
 #pragma once
 // Waypoint pruning: turns the A* cell path into the few waypoints a controller drives between.
 //
-// A straight segment is "clear" when every cell it passes through (an exact cell traversal, after
-// Amanatides and Woo 1987; at an exact lattice corner both side cells count) is farther than the
+// A straight segment is "clear" when every cell it passes through (common/grid_traversal.hpp's exact
+// traversal, for_each_cell_on_segment; at an exact lattice corner both side cells count) is farther than the
 // clearance from the nearest obstacle (obstacle_distance_grid.hpp, is_clear) -- the same test A* applies
 // to the cells it enters, so the raw A* path is always clear and pruning keeps it so.
 // Pruning (1) drops points lying on the segment between their neighbours, (2) walks forward from each
@@ -12,6 +12,7 @@
 #include <optional>
 #include <vector>
 
+#include "common/grid_traversal.hpp"  // for_each_cell_on_segment
 #include "common/pose.hpp"
 #include "planning/astar.hpp"
 #include "planning/obstacle_distance_grid.hpp"
@@ -21,12 +22,6 @@ namespace botlab {
 struct PruneParams {
   double clearance_m = 0.1;  // segments keep more than this from obstacle cell centres (the robot radius)
 };
-
-// Calls visit(x, y) for every cell the segment a-b passes through, in order, until visit returns false.
-// Returns false when stopped. Cells may lie outside the grid (visit must check); the points must be
-// finite and within a few billion cells of the grid.
-template <class Visit>
-bool for_each_cell_on_segment(const GridGeometry& geo, double ax, double ay, double bx, double by, Visit&& visit);
 
 // True when the segment a-b lies inside the map and clear of obstacles by more than clearance_m.
 bool segment_is_clear(const ObstacleDistanceGrid& distances, double ax, double ay, double bx, double by,
@@ -49,37 +44,5 @@ std::vector<Pose2D> make_path(const PlanResult& result, const ObstacleDistanceGr
 
 // Length in metres of the polyline through the poses.
 double path_length(const std::vector<Pose2D>& path);
-
-// ---- implementation of the template ----
-template <class Visit>
-bool for_each_cell_on_segment(const GridGeometry& geo, double ax, double ay, double bx, double by, Visit&& visit) {
-  const double x0 = geo.world_to_grid_x(ax), y0 = geo.world_to_grid_y(ay);
-  const double x1 = geo.world_to_grid_x(bx), y1 = geo.world_to_grid_y(by);
-  int cx = static_cast<int>(std::floor(x0)), cy = static_cast<int>(std::floor(y0));
-  const int ex = static_cast<int>(std::floor(x1)), ey = static_cast<int>(std::floor(y1));
-  if (!visit(cx, cy)) return false;
-  const double dx = x1 - x0, dy = y1 - y0;
-  const int sx = ex > cx ? 1 : (ex < cx ? -1 : 0), sy = ey > cy ? 1 : (ey < cy ? -1 : 0);
-  // Parameter t in [0, 1] along the segment at which the next vertical / horizontal cell border is crossed.
-  const double inf = 1e300;
-  const double tdx = sx != 0 ? 1.0 / std::fabs(dx) : inf, tdy = sy != 0 ? 1.0 / std::fabs(dy) : inf;
-  double tx = sx > 0 ? (cx + 1 - x0) * tdx : (sx < 0 ? (x0 - cx) * tdx : inf);
-  double ty = sy > 0 ? (cy + 1 - y0) * tdy : (sy < 0 ? (y0 - cy) * tdy : inf);
-  int left_x = std::abs(ex - cx), left_y = std::abs(ey - cy);  // steps still to take: the loop always ends
-  constexpr double kCornerEps = 1e-9;
-  while (left_x > 0 || left_y > 0) {
-    if (left_x > 0 && left_y > 0 && std::fabs(tx - ty) < kCornerEps) {
-      // Through a lattice corner: both cells beside it count as touched.
-      if (!visit(cx + sx, cy) || !visit(cx, cy + sy)) return false;
-      cx += sx, cy += sy, tx += tdx, ty += tdy, --left_x, --left_y;
-    } else if (left_y == 0 || (left_x > 0 && tx < ty)) {
-      cx += sx, tx += tdx, --left_x;
-    } else {
-      cy += sy, ty += tdy, --left_y;
-    }
-    if (!visit(cx, cy)) return false;
-  }
-  return true;
-}
 
 }  // namespace botlab

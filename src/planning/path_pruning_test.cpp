@@ -2,7 +2,6 @@
 
 #include <cmath>
 #include <random>
-#include <set>
 #include <utility>
 
 #include <gtest/gtest.h>
@@ -15,54 +14,6 @@ namespace botlab {
 namespace {
 
 using namespace test;
-using Cells = std::vector<std::pair<int, int>>;
-
-Cells traverse(const GridGeometry& geo, double ax, double ay, double bx, double by) {
-  Cells out;
-  for_each_cell_on_segment(geo, ax, ay, bx, by, [&](int x, int y) {
-    out.push_back({x, y});
-    return true;
-  });
-  return out;
-}
-
-GridGeometry unit_geometry() {
-  GridGeometry g;
-  g.meters_per_cell = 1.0;
-  g.width = g.height = 10;
-  return g;
-}
-
-TEST(SegmentTraversal, AxisAlignedAndDiagonal) {
-  const GridGeometry g = unit_geometry();
-  EXPECT_EQ(traverse(g, 0.5, 0.5, 3.5, 0.5), (Cells{{0, 0}, {1, 0}, {2, 0}, {3, 0}}));
-  EXPECT_EQ(traverse(g, 2.5, 3.5, 2.5, 1.5), (Cells{{2, 3}, {2, 2}, {2, 1}}));
-  // Exactly through lattice corners: both side cells count.
-  EXPECT_EQ(traverse(g, 0.5, 0.5, 2.5, 2.5), (Cells{{0, 0}, {1, 0}, {0, 1}, {1, 1}, {2, 1}, {1, 2}, {2, 2}}));
-  EXPECT_EQ(traverse(g, 1.5, 1.5, 1.5, 1.5), (Cells{{1, 1}}));
-  EXPECT_EQ(traverse(g, 0.5, 0.5, 2.5, 1.5), (Cells{{0, 0}, {1, 0}, {1, 1}, {2, 1}}));
-}
-
-TEST(SegmentTraversal, VisitsEveryCellADenseSamplingFinds) {
-  const GridGeometry g = unit_geometry();
-  std::mt19937 rng(3);
-  std::uniform_real_distribution<double> u(0.0, 10.0);
-  for (int k = 0; k < 500; ++k) {
-    const double ax = u(rng), ay = u(rng), bx = u(rng), by = u(rng);
-    const Cells cells = traverse(g, ax, ay, bx, by);
-    const std::set<std::pair<int, int>> set(cells.begin(), cells.end());
-    ASSERT_EQ(set.size(), cells.size()) << "a cell visited twice";
-    for (int i = 0; i <= 2000; ++i) {
-      const double t = i / 2000.0;
-      const std::pair<int, int> c{static_cast<int>(std::floor(ax + t * (bx - ax))),
-                                  static_cast<int>(std::floor(ay + t * (by - ay)))};
-      ASSERT_TRUE(set.count(c)) << "missed cell " << c.first << "," << c.second;
-    }
-    // Consecutive cells are neighbours (4-connected, except at exact corners).
-    for (std::size_t i = 1; i < cells.size(); ++i)
-      ASSERT_EQ(std::abs(cells[i].first - cells[i - 1].first) + std::abs(cells[i].second - cells[i - 1].second), 1);
-  }
-}
 
 TEST(PathPruning, StraightAndLShapedCorridors) {
   // An L-shaped corridor 5 cells wide: the pruned path is start, one corner, goal.

@@ -22,6 +22,44 @@ int64_t lidar_first_utime(const SimParams& p) {
 
 }  // namespace
 
+ParamSchema sim_param_schema(SimParams* p) {
+  ParamSchema s;
+  s.add("drive.max_v", &p->drive.max_v, "forward speed limit, m/s", positive())
+      .add("drive.max_w", &p->drive.max_w, "turn rate limit, rad/s", positive())
+      .add("drive.max_accel", &p->drive.max_accel, "acceleration limit, m/s^2", positive())
+      .add("drive.max_ang_accel", &p->drive.max_ang_accel, "angular acceleration limit, rad/s^2", positive())
+      .add("drive.robot_radius_m", &p->drive.robot_radius, "the disc checked against walls, m", positive())
+      .add("lidar.scan_rate_hz", &p->lidar.scan_rate_hz, "revolutions per second", between(0.5, 50.0))
+      .add("lidar.beams_per_rev", &p->lidar.beams_per_rev, "beams per revolution", between(1, 10000))
+      .add("lidar.max_range_m", &p->lidar.max_range, "farther walls give no return, m", positive())
+      .add("lidar.min_range_m", &p->lidar.min_range, "shorter ranges are inside the robot: no return, m",
+           non_negative())
+      .add("lidar.range_sigma_m", &p->lidar.range_sigma, "range noise at 0 m, m", non_negative())
+      .add("lidar.range_sigma_per_m", &p->lidar.range_sigma_per_m, "range noise growth per metre of range",
+           non_negative())
+      .add("lidar.dropout_probability", &p->lidar.dropout_probability, "chance that a beam returns nothing",
+           between(0.0, 1.0))
+      .add("lidar.theta_offset_rad", &p->lidar.theta_offset, "clockwise angle of beam 0, rad")
+      .add("odometry.ticks_per_rev", &p->odometry.ticks_per_rev, "encoder ticks per wheel revolution", positive())
+      .add("odometry.wheel_radius_m", &p->odometry.wheel_radius, "wheel radius the firmware assumes, m", positive())
+      .add("odometry.wheelbase_m", &p->odometry.wheelbase, "wheelbase the firmware assumes, m", positive())
+      .add("odometry.true_left_radius_m", &p->odometry.true_left_radius,
+           "the real left wheel's radius (systematic error), m", positive())
+      .add("odometry.true_right_radius_m", &p->odometry.true_right_radius,
+           "the real right wheel's radius (systematic error), m", positive())
+      .add("odometry.true_wheelbase_m", &p->odometry.true_wheelbase, "the real wheelbase (systematic error), m",
+           positive())
+      .add("odometry.slip_sigma", &p->odometry.slip_sigma, "random wheel slip: stationary std. dev. of the factor",
+           between(0.0, 1.0))
+      .add("odometry.slip_time_constant_s", &p->odometry.slip_time_constant_s, "correlation time of the slip, s",
+           positive())
+      .add("physics_step_us", &p->physics_step_us, "physics and collision step, us", between(1, 1e6))
+      .add("odometry_rate_hz", &p->odometry_rate_hz, "ODOMETRY and MBOT_ENCODERS rate, Hz", positive())
+      .add("true_pose_rate_hz", &p->true_pose_rate_hz, "TRUE_POSE rate, Hz", positive())
+      .add("timesync_rate_hz", &p->timesync_rate_hz, "MBOT_TIMESYNC rate, Hz", positive());
+  return s;
+}
+
 uint32_t derive_seed(uint32_t seed, uint32_t stream) {
   std::seed_seq seq{seed, stream, 0x5eed5u};
   uint32_t out;

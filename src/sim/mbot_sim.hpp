@@ -16,6 +16,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "common/param_schema.hpp"
 #include "common/pose.hpp"
 #include "sim/diff_drive.hpp"
 #include "sim/lidar.hpp"
@@ -37,6 +38,10 @@ struct SimParams {
   double timesync_rate_hz = 2.0;                  // MBOT_TIMESYNC
   double command_timeout_s = 0.0;                 // > 0: stop when no command came for this long (firmware watchdog)
 };
+
+// The simulated robot's physics, lidar, odometry and rates by name ("lidar.beams_per_rev", ...), with their
+// docs and valid ranges. Seed, start pose and start time are per run: not in the schema.
+ParamSchema sim_param_schema(SimParams* p);
 
 struct SimCollision {
   int64_t utime = 0;

@@ -1,8 +1,9 @@
 // mbot_sim: the Mbot simulator.
-//   live:      mbot_sim --world FILE [--speed FACTOR] [--seed N] [--lcm-url URL]
+//   live:      mbot_sim --world FILE [--speed FACTOR] [--seed N] [--initial-pose X Y THETA] [--lcm-url URL]
 //   scripted:  mbot_sim --world FILE --drive ROUTE --seed N --out LOG
 //   map:       mbot_sim --world FILE --write-map OUT.map [--write-png OUT.png]
-// FILE is a world file (data/worlds/README.md) or a .map whose occupied cells are walls.
+// FILE is a world file (data/worlds/README.md) or a .map whose occupied cells are walls. The simulated robot's
+// lidar, odometry and drive are in the configuration file (--print-config, config/mbot_sim.yaml).
 #include <cmath>
 #include <cstdio>
 #include <string_view>
@@ -13,6 +14,7 @@
 
 #include "common/atomic_file.hpp"
 #include "common/channels.hpp"
+#include "common/config_file.hpp"
 #include "common/lcm_url.hpp"
 #include "common/time_utils.hpp"
 #include "sim/lcm_sim.hpp"
@@ -28,33 +30,45 @@ int main(int argc, char** argv) {
   SimParams sim;
   ChannelNames channels;
   double speed = 1.0, duration = 0.0, command_timeout = 0.5, odom_error_scale = 1.0, tail = 1.0;
+  std::vector<double> initial;
   bool slam_pose_live = false, no_slam_pose = false, quiet = false;
-  app.add_option("--world", world_path, "world file or .map (occupied cells are walls)")->required()->check(CLI::ExistingFile);
+  // The knobs (lidar, odometry, drive, rates): --config FILE (YAML), --set KEY=VALUE, --print-config.
+  ParamSchema schema = sim_param_schema(&sim);
+  // The live robot's firmware watchdog; a scripted route commands every step and needs none.
+  schema.add("live.command_timeout_s", &command_timeout,
+             "live: stop the robot when no motor command came for this many simulated seconds (0: never)",
+             non_negative());
+  ConfigFlags config;
+  config.add_to(app);
+  app.add_option("--world", world_path, "world file or .map (occupied cells are walls); required")
+      ->check(CLI::ExistingFile);
   app.add_option("--drive", route_path, "scripted mode: drive this route file headless")->check(CLI::ExistingFile);
   app.add_option("--out", out_path, "scripted mode: the LCM log to write");
   app.add_option("--write-map", map_out, "write the ground-truth .map (walls +127, free -127)");
   app.add_option("--write-png", png_out, "write the ground-truth map as a PNG");
   app.add_option("--seed", sim.seed, "random seed")->capture_default_str();
   app.add_option("--speed", speed, "live: simulated seconds per real second")->capture_default_str()->check(CLI::Range(0.01, 1000.0));
-  app.add_option("--duration", duration, "live: stop after this many simulated seconds (0 = run until stopped)")->capture_default_str();
-  app.add_option("--command-timeout", command_timeout,
-                 "live: stop the robot when no motor command came for this many simulated seconds (0 = never)")->capture_default_str();
+  app.add_option("--duration", duration, "live: stop after this many simulated seconds (0 = run until stopped)")
+      ->capture_default_str()->check(CLI::NonNegativeNumber);
   app.add_flag("--publish-slam-pose", slam_pose_live, "live: also publish the true pose at each scan end as SLAM_POSE");
   app.add_flag("--no-slam-pose", no_slam_pose, "scripted: do not write SLAM_POSE");
   app.add_option("--tail", tail, "scripted: seconds to keep logging, stopped, after the route ends")->capture_default_str();
-  app.add_option("--beams", sim.lidar.beams_per_rev, "lidar beams per revolution")->capture_default_str()->check(CLI::Range(1, 10000));
-  app.add_option("--scan-rate", sim.lidar.scan_rate_hz, "lidar revolutions per second")->capture_default_str()->check(CLI::Range(0.5, 50.0));
-  app.add_option("--range-sigma", sim.lidar.range_sigma, "lidar range noise at 0 m (m)")->capture_default_str();
-  app.add_option("--dropout", sim.lidar.dropout_probability, "lidar no-return probability")->capture_default_str()->check(CLI::Range(0.0, 1.0));
-  app.add_option("--slip-sigma", sim.odometry.slip_sigma, "wheel slip: std of the slip factor")->capture_default_str()->check(CLI::Range(0.0, 1.0));
-  app.add_option("--odom-error-scale", odom_error_scale,
-                 "scale the systematic odometry error (true minus assumed wheel radii and wheelbase)")->capture_default_str()->check(CLI::Range(0.0, 100.0));
-  app.add_option("--start-x", sim.start_pose.x, "true start x (m)")->capture_default_str();
-  app.add_option("--start-y", sim.start_pose.y, "true start y (m)")->capture_default_str();
+  app.add_option("--odometry-error-scale", odom_error_scale,
+                 "scale the systematic odometry error (true minus assumed wheel radii and wheelbase; 0 = perfect)")
+      ->capture_default_str()->check(CLI::Range(0.0, 100.0));
+  app.add_option("--initial-pose", initial, "x y theta: the true start pose in the world (default 0 0 0)")->expected(3);
   app.add_flag("-q,--quiet", quiet, "print only errors");
   add_lcm_url_flag(app, lcm_url);
-  add_channel_flags(app, channels);
+  add_channel_flags(app, channels,
+                    {Channel::kLidar, Channel::kOdometry, Channel::kTruePose, Channel::kSlamPose,
+                     Channel::kMotorCommand, Channel::kEncoders, Channel::kTimesync});
   CLI11_PARSE(app, argc, argv);
+  if (const auto status = config.exit_status(schema, "mbot_sim")) return *status;
+  if (world_path.empty()) {
+    std::fprintf(stderr, "mbot_sim: --world is required\n");
+    return 2;
+  }
+  if (!initial.empty()) sim.start_pose = {initial[0], initial[1], initial[2]};
 
   scale_odometry_error(&sim.odometry, odom_error_scale);
 

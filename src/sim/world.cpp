@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <stdexcept>
 
+#include "common/grid_traversal.hpp"
 #include "sim/world_file.hpp"
 #include "slam/map_file.hpp"
 
@@ -34,35 +34,18 @@ OccupancyGrid World::ground_truth() const {
 
 double World::cast_ray(double x, double y, double dx, double dy, double max_range) const {
   const double res = geometry_.meters_per_cell;
-  const double gx = geometry_.world_to_grid_x(x), gy = geometry_.world_to_grid_y(y);
-  int cx = static_cast<int>(std::floor(gx)), cy = static_cast<int>(std::floor(gy));
-  if (!geometry_.contains(cx, cy)) return -1.0;
-  if (walls_[geometry_.index(cx, cy)]) return 0.0;
-  constexpr double kInf = std::numeric_limits<double>::infinity();
-  // t is measured in cells along the ray; t_max_* is where the ray crosses the next x / y cell boundary.
-  const int step_x = dx > 0 ? 1 : -1, step_y = dy > 0 ? 1 : -1;
-  const double t_delta_x = dx != 0 ? 1.0 / std::abs(dx) : kInf;
-  const double t_delta_y = dy != 0 ? 1.0 / std::abs(dy) : kInf;
-  double t_max_x = dx > 0 ? (cx + 1 - gx) * t_delta_x : (dx < 0 ? (gx - cx) * t_delta_x : kInf);
-  double t_max_y = dy > 0 ? (cy + 1 - gy) * t_delta_y : (dy < 0 ? (gy - cy) * t_delta_y : kInf);
-  const double t_limit = max_range / res;
-  const int w = geometry_.width, h = geometry_.height;
-  while (true) {
-    double t;
-    if (t_max_x < t_max_y) {
-      t = t_max_x;
-      cx += step_x;
-      t_max_x += t_delta_x;
-      if (cx < 0 || cx >= w) return -1.0;
-    } else {
-      t = t_max_y;
-      cy += step_y;
-      t_max_y += t_delta_y;
-      if (cy < 0 || cy >= h) return -1.0;
-    }
-    if (t > t_limit) return -1.0;
-    if (walls_[static_cast<std::size_t>(cy) * w + cx]) return t * res;
-  }
+  const double t_limit = std::max(0.0, max_range / res);  // t is measured in cells along the unit direction
+  const unsigned w = static_cast<unsigned>(geometry_.width), h = static_cast<unsigned>(geometry_.height);
+  double range = -1.0;
+  // The start cell comes with t = 0: inside a wall gives 0. Leaving the grid or the range: no wall (-1).
+  auto visit = [&](int cx, int cy, double t) {
+    if (static_cast<unsigned>(cx) >= w || static_cast<unsigned>(cy) >= h || t > t_limit) return false;
+    if (!walls_[static_cast<std::size_t>(cy) * w + cx]) return true;
+    range = t * res;
+    return false;
+  };
+  traverse_ray<LatticeCorner::kOneSide>(geometry_.world_to_grid_x(x), geometry_.world_to_grid_y(y), dx, dy, visit);
+  return range;
 }
 
 bool World::disc_collides(double x, double y, double radius) const {

@@ -32,7 +32,8 @@ class World {
   // The ground-truth map: walls +127, every other cell -127 (free).
   OccupancyGrid ground_truth() const;
 
-  // Exact grid traversal (Amanatides & Woo 1987) from (x, y) along the unit direction (dx, dy).
+  // The exact grid traversal (common/grid_traversal.hpp, one side at a lattice corner) from (x, y) along
+  // the unit direction (dx, dy).
   // Returns the distance to the boundary of the first wall cell, 0 when (x, y) is inside a wall, or
   // a negative value when no wall lies within max_range (or the ray leaves the grid first).
   double cast_ray(double x, double y, double dx, double dy, double max_range) const;

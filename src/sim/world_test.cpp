@@ -173,7 +173,7 @@ TEST(WorldFile, ErrorsNameFileAndLine) {
 }
 
 TEST(WorldFile, ShippedWorldsLoadWithAFreeStart) {
-  for (const char* name : {"convex", "obstacle", "o_loop", "figure8", "e_shape", "maze", "ring_corridor"}) {
+  for (const char* name : {"convex", "obstacle", "o_loop", "figure8", "e_shape", "maze", "ring_corridor", "twin_rooms"}) {
     const std::string path = std::string(BOTLAB_DATA_DIR) + "/worlds/" + name + ".world";
     if (!std::ifstream(path)) continue;  // worlds are added one by one
     const World w = load_world(path);

@@ -57,6 +57,8 @@ void GraphSlam::add_scan(const LaserScan& scan, const Pose2D& odom_start, const 
   ++stats_.scans;
   ScanRecord rec;
   rec.utime = scan.utime;
+  rec.end_utime = scan.end_utime();
+  rec.start_to_end = relative(odom_start, odom_end);
   const bool first = nodes_.empty();
   const Pose2D odom_since = first ? Pose2D{} : relative(nodes_.back().odom_end, odom_end);
   const bool moved = first || std::hypot(odom_since.x, odom_since.y) >= params_.node_min_distance_m ||
@@ -156,23 +158,70 @@ std::vector<TimedPose> GraphSlam::trajectory() const {
   return out;
 }
 
-OccupancyGrid GraphSlam::build_map() const {
-  if (nodes_.empty()) return OccupancyGrid();
-  double x0 = 1e18, x1 = -1e18, y0 = 1e18, y1 = -1e18;
-  for (const auto& p : loop_.graph().nodes()) {
-    x0 = std::min(x0, p.x), x1 = std::max(x1, p.x), y0 = std::min(y0, p.y), y1 = std::max(y1, p.y);
+std::vector<TimedPose> GraphSlam::end_trajectory() const {
+  std::vector<TimedPose> out;
+  out.reserve(scans_.size());
+  for (const auto& s : scans_) {
+    if (s.node < 0) continue;
+    out.push_back({s.end_utime, end_pose(s)});
   }
-  const double m = params_.mapping.max_range_m + 1.0, res = params_.map_meters_per_cell;
-  GridGeometry g;
-  g.meters_per_cell = res;
-  g.origin_x = std::floor((x0 - m) / res) * res;
-  g.origin_y = std::floor((y0 - m) / res) * res;
-  g.width = static_cast<int>(std::ceil((x1 - x0 + 2 * m) / res)) + 1;
-  g.height = static_cast<int>(std::ceil((y1 - y0 + 2 * m) / res)) + 1;
-  OccupancyGrid grid(g);
-  Mapper mapper(params_.mapping);
-  for (std::size_t i = 0; i < nodes_.size(); ++i) mapper.update_rays(nodes_[i].rays, loop_.graph().nodes()[i], &grid);
-  return grid;
+  return out;
+}
+
+bool GraphSlam::latest_end_pose(Pose2D* pose) const {
+  if (scans_.empty() || scans_.back().node < 0) return false;
+  *pose = end_pose(scans_.back());
+  return true;
+}
+
+Pose2D GraphSlam::end_pose(const ScanRecord& s) const {
+  return compose(compose(loop_.graph().nodes()[s.node], s.from_node), s.start_to_end);
+}
+
+ParamSchema graph_slam_param_schema(GraphSlamParams* p) {
+  ParamSchema s;
+  s.add("node_min_distance_m", &p->node_min_distance_m, "a new node after this much odometry motion, m",
+        non_negative())
+      .add("node_min_angle_rad", &p->node_min_angle_rad, "... or this much rotation, rad", non_negative())
+      .add("beam_stride", &p->match_beam_stride, "matching points: every n-th beam", between(1, 1000))
+      .add("min_range_m", &p->min_range_m, "matching points: beams from this range, m", non_negative())
+      .add("max_range_m", &p->max_range_m, "matching points: beams up to this range, m", positive())
+      .add("local_map_nodes", &p->local_map_nodes, "nodes in the rolling local map", between(1, 100000))
+      .add("local_window_m", &p->local_match.window_xy_m, "narrow local match window, +- m", positive())
+      .add("local_window_rad", &p->local_match.window_theta_rad, "narrow local match window, +- rad", positive())
+      .add("local_accept_score", &p->local_accept_score,
+           "narrow matches scoring below this also try the fallbacks (0: never)", between(0.0, 1.0))
+      .add("local_min_score", &p->local_min_score, "below: odometry is used instead of the match",
+           between(0.0, 1.0))
+      .add("wide_window_m", &p->local_wide_match.window_xy_m, "wide fallback window, +- m", positive())
+      .add("wide_window_rad", &p->local_wide_match.window_theta_rad, "wide fallback window, +- rad", positive())
+      .add("prior_sigma_m", &p->local_wide_match.prior_sigma_xy_m, "fallback motion prior, m (0: none)",
+           non_negative())
+      .add("prior_sigma_rad", &p->local_wide_match.prior_sigma_theta_rad, "fallback motion prior, rad (0: none)",
+           non_negative())
+      .add("match_every_scan", &p->match_every_scan, "scans between nodes are matched too (else odometry)")
+      .add("edge_sigma_m", &p->match_sigma_xy_m, "consecutive-edge standard deviation, m", positive())
+      .add("edge_sigma_rad", &p->match_sigma_theta_rad, "consecutive-edge standard deviation, rad", positive())
+      .add("fallback_sigma_m", &p->fallback_sigma_xy_m, "fallback-edge standard deviation, m", positive())
+      .add("fallback_sigma_rad", &p->fallback_sigma_theta_rad, "fallback-edge standard deviation, rad", positive())
+      .add("odom_sigma_m", &p->odom_sigma_xy_m, "odometry-edge standard deviation, m", positive())
+      .add("odom_sigma_rad", &p->odom_sigma_theta_rad, "odometry-edge standard deviation, rad", positive())
+      .add("loop_closing", &p->loop_closing, "search loop closures against old submaps")
+      .add("loop.submap_nodes", &p->loop.submap_nodes, "nodes per submap", between(1, 100000))
+      .add("loop.search_radius_m", &p->loop.loop_search_radius_m, "submaps this close are candidates, m",
+           positive())
+      .add("loop.every_nodes", &p->loop.loop_every_nodes, "search from every n-th node", between(1, 100000))
+      .add("loop.min_score", &p->loop.loop_min_score, "loop matches are accepted above this score",
+           between(0.0, 1.0))
+      .add("loop.window_m", &p->loop.loop_match.window_xy_m, "loop search window, +- m", positive())
+      .add("loop.window_rad", &p->loop.loop_match.window_theta_rad, "loop search window, +- rad", positive())
+      .add("loop.sigma_m", &p->loop.loop_sigma_xy_m, "loop-edge standard deviation, m", positive())
+      .add("loop.sigma_rad", &p->loop.loop_sigma_theta_rad, "loop-edge standard deviation, rad", positive())
+      .add("loop.optimize_every_closures", &p->loop.optimize_every_closures, "optimise after this many closures",
+           between(1, 100000))
+      .add("loop.huber_sigmas", &p->loop.optimizer.huber_delta, "Huber kernel width of loop edges, sigmas",
+           positive());
+  return s;
 }
 
 }  // namespace botlab

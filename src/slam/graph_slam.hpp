@@ -12,17 +12,16 @@
 //    least loop_min_score becomes a Huber-weighted edge; the graph is optimised after every
 //    `optimize_every_closures` closures and at the end.
 // The first scan is the origin (0, 0, 0) (docs/design.md section 3). A scan that makes no node gets the pose of the last node composed with the odometry since it.
-// The final map is rebuilt from the optimised poses by the shared mapper (slam/mapping.hpp).
-// Plain library: feed scans with odometry, read poses and the map.
+// The map is built from the node scans at their poses by slam/scan_match_slam.hpp (full SLAM's front end).
+// Plain library: feed scans with odometry, read poses and the node scans.
 #include <cstdint>
 #include <vector>
 
 #include "common/laser_scan.hpp"
+#include "common/param_schema.hpp"
 #include "common/pose.hpp"
 #include "slam/loop_closer.hpp"
-#include "slam/mapping.hpp"
 #include "slam/moving_laser_scan.hpp"
-#include "slam/occupancy_grid.hpp"
 #include "slam/pose_graph.hpp"
 #include "slam/scan_matcher.hpp"
 
@@ -37,14 +36,16 @@ struct GraphSlamParams {
   float min_range_m = 0.2f;
   float max_range_m = 20.0f;
   // Rolling local map.
-  int local_map_nodes = 50;            // Intel: 25 -> 0.0681 m, 50 -> 0.0665 m
-  MatchGridParams local_grid{0.05, 0.1f, 1.0f, 1.0};
-  ScanMatchParams local_match{0.3, 0.1745, 1, 0.01745, true, 20, 0.3, 0.2};  // +-0.3 m, +-10 deg
-  // Fallbacks for poor odometry (the corrected Intel log with synthetic noise is 0.55 m / 0.3 rad
-  // between scans and its odometry is off by up to 1.7 m / 98 degrees in one step). A narrow match is
+  int local_map_nodes = 50;
+  MatchGridParams local_grid{.meters_per_cell = 0.05, .sigma_m = 0.1f, .max_distance_m = 1.0f, .margin_m = 1.0};
+  ScanMatchParams local_match{.window_xy_m = 0.3, .window_theta_rad = 0.1745, .xy_step_cells = 1,  // +-0.3 m, +-10 deg
+                              .theta_step_rad = 0.01745, .refine = true, .refine_iterations = 20,
+                              .refine_max_distance_m = 0.3, .refine_max_shift_m = 0.2};
+  // Fallbacks for poor odometry (large steps between scans, odometry off by metres or tens of degrees
+  // in one step). A narrow match is
   // taken when it scores at least local_accept_score and its best is not on the window's edge (an
   // edge best means the optimum may lie outside). Otherwise, for a node, a narrow match from the
-  // constant-velocity guess (the last node step repeated: the Intel robot turns in place in runs of
+  // constant-velocity guess (the last node step repeated: a robot turning in place does so in runs of
   // similar steps) and then a wide search from the odometry guess (15 cm / 2 deg steps without
   // refinement, then a fine one around its best with Gauss-Newton) run too, and the best-scoring
   // result is taken, "best" by score x motion prior (ScanMatchParams::prior_sigma_*; the largest of the
@@ -55,11 +56,16 @@ struct GraphSlamParams {
   // The wide coarse stage scores on a blurred copy of the local map (built only when needed): its
   // 15 cm / 2 deg steps land up to ~10 cm and 1 deg off the true pose, where the sharp 10 cm
   // likelihood would rank the true place below a wrong one.
-  MatchGridParams local_wide_grid{0.05, 0.25f, 1.0f, 1.0};
-  // +-1.5 m, +-90 deg; prior 1 m, 50 deg (the high-noise Intel odometry: step errors p95 0.7 m, 40 deg;
-  // on the low-noise logs a prior of 0.5 m / 20 deg does as well, on the high-noise ones worse)
-  ScanMatchParams local_wide_match{1.5, 1.571, 3, 0.0349, false, 20, 0.3, 0.3, 1.0, 0.873};
-  ScanMatchParams local_wide_refine{0.15, 0.0524, 1, 0.00873, true, 20, 0.3, 0.3};    // +-0.15 m, +-3 deg
+  MatchGridParams local_wide_grid{.meters_per_cell = 0.05, .sigma_m = 0.25f, .max_distance_m = 1.0f, .margin_m = 1.0};
+  // +-1.5 m, +-90 deg with a motion prior of 1 m, 50 deg: wide enough for the step errors of very noisy
+  // odometry, narrow enough that a look-alike place far from the guess loses.
+  ScanMatchParams local_wide_match{.window_xy_m = 1.5, .window_theta_rad = 1.571, .xy_step_cells = 3,
+                                   .theta_step_rad = 0.0349, .refine = false, .refine_iterations = 20,
+                                   .refine_max_distance_m = 0.3, .refine_max_shift_m = 0.3,
+                                   .prior_sigma_xy_m = 1.0, .prior_sigma_theta_rad = 0.873};
+  ScanMatchParams local_wide_refine{.window_xy_m = 0.15, .window_theta_rad = 0.0524, .xy_step_cells = 1,  // +-3 deg
+                                    .theta_step_rad = 0.00873, .refine = true, .refine_iterations = 20,
+                                    .refine_max_distance_m = 0.3, .refine_max_shift_m = 0.3};
   // Scans that make no node are matched against the local map as well (their pose, not the graph).
   bool match_every_scan = true;
   double local_min_score = 0.3;        // below: the match is not trusted and odometry is used
@@ -70,13 +76,13 @@ struct GraphSlamParams {
   double fallback_sigma_xy_m = 0.1, fallback_sigma_theta_rad = 0.05;
   double odom_sigma_xy_m = 0.1, odom_sigma_theta_rad = 0.05;
   // Loop closing (slam/loop_closer.hpp: submaps, candidate search, coarse-then-fine match, Huber edges,
-  // optimisation every few closures; its defaults were chosen on Intel).
+  // optimisation every few closures; its defaults were chosen on a building log).
   bool loop_closing = true;
   LoopCloserParams loop;
-  // Final map.
-  MappingParams mapping{3, 2, 20.0f, 0.025f, false, 1};
-  double map_meters_per_cell = 0.05;
 };
+
+// The configuration keys (slam_main's `graph:` section), by name with docs and ranges.
+ParamSchema graph_slam_param_schema(GraphSlamParams* p);
 
 struct GraphSlamStats {
   int scans = 0, nodes = 0;
@@ -96,8 +102,14 @@ class GraphSlam {
 
   // One pose per scan, stamped with the scan's utime (the pose at its start time).
   std::vector<TimedPose> trajectory() const;
-  // The occupancy grid rebuilt from the node scans at their optimised poses.
-  OccupancyGrid build_map() const;
+  // One pose per scan at its END time, stamped with that time (slam/slam_system.hpp's convention).
+  std::vector<TimedPose> end_trajectory() const;
+  // The newest scan's end pose at the current graph (false before the first node).
+  bool latest_end_pose(Pose2D* pose) const;
+  // The node scans (rays in their end-pose frames) and their poses at the current graph.
+  int num_nodes() const { return static_cast<int>(nodes_.size()); }
+  const std::vector<ScanRay>& node_rays(int node) const { return nodes_[node].rays; }
+  const Pose2D& node_pose(int node) const { return loop_.graph().nodes()[node]; }
   const PoseGraph& graph() const { return loop_.graph(); }
   const GraphSlamStats& stats() const { return stats_; }
 
@@ -107,11 +119,14 @@ class GraphSlam {
     Pose2D odom_end;
   };
   struct ScanRecord {
-    int64_t utime = 0;
+    int64_t utime = 0, end_utime = 0;
     int node = -1;                  // last node at or before the scan
     Pose2D from_node;               // scan's start pose in that node's frame (odometry)
+    Pose2D start_to_end;            // odometry from the scan's start to its end
   };
   void add_node(const Pose2D& estimate, const Pose2D& odom_end);
+  // A scan's end pose at the current graph (its node's pose, then odometry to its start and end).
+  Pose2D end_pose(const ScanRecord& s) const;
   // Narrow match from the odometry guess (guesses[0]), then the fallbacks when it is not accepted:
   // narrow matches from the other guesses, then the wide search from guesses[0].
   ScanMatchResult match_local(const std::vector<Pose2D>& guesses);

@@ -1,4 +1,5 @@
 #include "slam/graph_slam.hpp"
+#include "slam/scan_match_slam.hpp"
 
 #include <cmath>
 #include <random>
@@ -52,9 +53,9 @@ LaserScan simulate(const std::vector<Seg>& w, const Pose2D& pose, int64_t utime,
   return scan;
 }
 
-TEST(GraphSlam, BeatsDriftingOdometryOnASyntheticLoop) {
-  const auto w = world();
-  std::mt19937 rng(11);
+// Twice around the block at 1.7 m from it: turns on the spot and straight legs, with odometry that
+// over-turns by 4% and drifts.
+void drive_loop(std::mt19937& rng, std::vector<TimedPose>* truth_out, std::vector<TimedPose>* odom_out) {
   std::normal_distribution<double> n(0.0, 1.0);
   // Waypoints of a rectangle around the block at distance 1.7 m from it, driven twice.
   const std::vector<std::pair<double, double>> corners = {{-4.7, -3.2}, {4.7, -3.2}, {4.7, 3.2}, {-4.7, 3.2}};
@@ -86,6 +87,15 @@ TEST(GraphSlam, BeatsDriftingOdometryOnASyntheticLoop) {
       }
     }
   }
+  *truth_out = truth;
+  *odom_out = odom;
+}
+
+TEST(GraphSlam, BeatsDriftingOdometryOnASyntheticLoop) {
+  const auto w = world();
+  std::mt19937 rng(11);
+  std::vector<TimedPose> truth, odom;
+  drive_loop(rng, &truth, &odom);
   GraphSlam slam;
   for (std::size_t i = 0; i < truth.size(); ++i)
     slam.add_scan(simulate(w, truth[i].pose, truth[i].utime, rng), odom[i].pose, odom[i].pose);
@@ -107,21 +117,73 @@ TEST(GraphSlam, BeatsDriftingOdometryOnASyntheticLoop) {
   EXPECT_LT(e_slam.trans_mean_m, 0.5 * e_odom.trans_mean_m)
       << "slam " << e_slam.trans_mean_m << " odom " << e_odom.trans_mean_m;
   EXPECT_LT(e_slam.trans_mean_m, 0.05);
-  // The map rebuilt from the optimised poses (in the frame of the first pose) has the east wall.
-  const OccupancyGrid map = slam.build_map();
-  const Pose2D wall = relative(truth[0].pose, {6.99, 0.0, 0.0});
-  const CellIndex c = map.geometry().world_to_cell(wall.x, wall.y);
+}
+
+TEST(ScanMatchSlam, PosesInTheMapFrameAndAMapRebuiltAtTheOptimisedGraph) {
+  const auto w = world();
+  std::mt19937 rng(11);
+  std::vector<TimedPose> truth, odom;
+  drive_loop(rng, &truth, &odom);
+  MappingParams mp;
+  mp.max_range_m = 15.0f;
+  mp.grow_block_m = 5.0;
+  // The map frame is the truth's: the graph's first node at the true start pose.
+  ScanMatchSlam sm(GraphSlamParams{}, mp, truth[0].pose);
+  GridGeometry g;
+  g.meters_per_cell = 0.05;
+  OccupancyGrid map(g);
+  int optimized = 0, changed = 0;
+  double max_err = 0;
+  for (std::size_t i = 0; i < truth.size(); ++i) {
+    MappingStats ms;
+    const ScanMatchSlamStep step = sm.add_scan(simulate(w, truth[i].pose, truth[i].utime, rng), odom[i].pose,
+                                               odom[i].pose, &map, &ms);
+    optimized += step.optimized;
+    changed += step.map_changed;
+    max_err = std::max(max_err, distance(step.pose, truth[i].pose));
+  }
+  EXPECT_GT(changed, optimized);  // new nodes are mapped as they come
+  EXPECT_LT(changed, static_cast<int>(truth.size()));  // but only node scans
+  EXPECT_LT(max_err, 0.3);
+  // The final optimisation (a graph never optimised is optimised at the end) rebuilds the map.
+  const bool rebuilt_at_finish = sm.finish(&map);
+  EXPECT_TRUE(optimized > 0 || rebuilt_at_finish);
+  EXPECT_EQ(optimized + rebuilt_at_finish, sm.graph_slam().stats().optimizations);
+  const auto traj = sm.optimized_trajectory();
+  ASSERT_EQ(traj.size(), truth.size());
+  double sum = 0;
+  for (std::size_t i = 0; i < traj.size(); ++i) {
+    EXPECT_EQ(traj[i].utime, truth[i].utime);  // instantaneous scans: the end time is the utime
+    sum += distance(traj[i].pose, truth[i].pose);
+  }
+  EXPECT_LT(sum / static_cast<double>(traj.size()), 0.1);
+  // The east wall in the map frame, free space in front of it.
+  const CellIndex c = map.geometry().world_to_cell(6.99, 0.0);
   int occupied = 0;
   for (int dx = -2; dx <= 2; ++dx) occupied += map.value_or_unknown(c.x + dx, c.y) > 0;
   EXPECT_GT(occupied, 0);
-  EXPECT_LT(map.value_or_unknown(c.x - 10, c.y), 0);  // free inside the hall
+  EXPECT_LT(map.value_or_unknown(c.x - 10, c.y), 0);
+}
+
+TEST(GraphSlam, EndTrajectoryIsTheStartPoseMovedByTheScansOdometry) {
+  GraphSlam slam;
+  std::mt19937 rng(3);
+  LaserScan scan = simulate(world(), {0, 3, 0}, 1000000, rng);
+  for (std::size_t i = 0; i < scan.times.size(); ++i) scan.times[i] = 1000000 + 1000 * static_cast<int64_t>(i);
+  slam.add_scan(scan, {0, 0, 0}, {0.05, 0, 0.01});
+  Pose2D latest;
+  ASSERT_TRUE(slam.latest_end_pose(&latest));
+  const auto start = slam.trajectory(), end = slam.end_trajectory();
+  ASSERT_EQ(end.size(), 1u);
+  EXPECT_EQ(end[0].utime, scan.end_utime());
+  EXPECT_NEAR(distance(compose(start[0].pose, Pose2D{0.05, 0, 0.01}), end[0].pose), 0.0, 1e-9);
+  EXPECT_NEAR(distance(latest, end[0].pose), 0.0, 1e-9);
 }
 
 TEST(GraphSlam, EmptyAndSingleScan) {
   GraphSlam slam;
   slam.finish();
   EXPECT_TRUE(slam.trajectory().empty());
-  EXPECT_EQ(slam.build_map().num_cells(), 0u);
   std::mt19937 rng(1);
   slam.add_scan(simulate(world(), {0, 3, 0}, 5, rng), {}, {});
   slam.finish();

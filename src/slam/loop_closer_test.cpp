@@ -1,6 +1,8 @@
 #include "slam/loop_closer.hpp"
 
 #include <cmath>
+#include <random>
+#include <stdexcept>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -65,6 +67,9 @@ LoopCloserParams test_params() {
   p.loop_every_nodes = 1;
   p.loop_search_radius_m = 2.0;
   p.optimize_every_closures = 2;
+  // The drift of these tests' chains is larger than a filter's or a scan matcher's.
+  p.loop_consistency_xy_per_m = 0.05;
+  p.loop_consistency_rad_per_m = 0.04;
   return p;
 }
 
@@ -153,6 +158,175 @@ TEST(LoopCloser, RecentPointsAreInTheMapFrame) {
   EXPECT_FALSE(lc.process_newest());
   EXPECT_TRUE(lc.finish());
   EXPECT_FALSE(lc.finish());
+}
+
+// Candidate validation on hand-built graphs (no scans): a chain of nodes 0.2 m apart around a 4 m x 2 m
+// rectangle driven twice, the chain's estimates bent by a heading bias; candidates join a node of the
+// second lap to the same place on the first.
+struct Chain {
+  std::vector<Pose2D> truth;
+  LoopCloser lc;
+  explicit Chain(const LoopCloserParams& p, double bias_rad_per_step = 0.002) : lc(p) {
+    Pose2D t{0, 0, 0};
+    for (int lap = 0; lap < 2; ++lap)
+      for (double side : {4.0, 2.0, 4.0, 2.0}) {
+        for (int i = 0; i < static_cast<int>(std::lround(side / 0.2)); ++i) {
+          truth.push_back(t);
+          t = compose(t, {0.2, 0, 0});
+        }
+        t = compose(t, {0, 0, M_PI / 2});
+      }
+    for (std::size_t i = 0; i < truth.size(); ++i) {
+      if (i == 0) {
+        lc.add_node(truth[0], {});
+        continue;
+      }
+      Pose2D z = relative(truth[i - 1], truth[i]);
+      z.theta += bias_rad_per_step;
+      const int n = static_cast<int>(i);
+      lc.add_node(compose(lc.graph().nodes()[n - 1], z), {});
+      lc.add_edge({n - 1, n, z, information_from_sigmas(0.02, 0.01), false});
+    }
+  }
+  int lap() const { return static_cast<int>(truth.size()) / 2; }
+  // The true closure from node `to - lap()` to node `to`, moved by `offset` (in the `from` frame).
+  PoseGraphEdge closure(int to, const Pose2D& offset = {}) const {
+    const int from = to - lap();
+    return {from, to, compose(relative(truth[from], truth[to]), offset), information_from_sigmas(0.05, 0.02), true};
+  }
+  int loop_edges() const {
+    int n = 0;
+    for (const auto& e : lc.graph().edges()) n += e.robust && e.enabled;
+    return n;
+  }
+  bool has_edge_to(int to, const Pose2D& measurement) const {
+    for (const auto& e : lc.graph().edges())
+      if (e.robust && e.enabled && e.to == to && distance(e.measurement, measurement) < 1e-9) return true;
+    return false;
+  }
+};
+
+LoopCloserParams validation_params() {
+  LoopCloserParams p;
+  p.loop_group_min_nodes = 3;
+  p.loop_group_window_nodes = 1000;  // the hand-built chain is complete before the candidates come
+  return p;
+}
+
+TEST(LoopCloserValidation, ConsistentGroupIsAcceptedOnlyWhenComplete) {
+  Chain c(validation_params());
+  const int n = static_cast<int>(c.truth.size());
+  c.lc.add_candidate(c.closure(n - 10));
+  c.lc.add_candidate(c.closure(n - 7));
+  EXPECT_EQ(c.loop_edges(), 0) << "two candidates are not a group yet";
+  c.lc.add_candidate(c.closure(n - 4));
+  EXPECT_EQ(c.loop_edges(), 3);
+  // A fourth that agrees with the accepted ones goes in at once.
+  c.lc.add_candidate(c.closure(n - 1));
+  EXPECT_EQ(c.loop_edges(), 4);
+  const double before = distance(c.lc.graph().nodes().back(), c.truth.back());
+  c.lc.finish();
+  EXPECT_LT(distance(c.lc.graph().nodes().back(), c.truth.back()), 0.6 * before);
+}
+
+TEST(LoopCloserValidation, OutlierAmongAGroupIsRejected) {
+  Chain c(validation_params());
+  const int n = static_cast<int>(c.truth.size());
+  const PoseGraphEdge wrong = c.closure(n - 5, {0.6, 0.0, 0.0});  // a look-alike place 0.6 m off
+  for (int to : {n - 12, n - 9}) c.lc.add_candidate(c.closure(to));
+  c.lc.add_candidate(wrong);
+  for (int to : {n - 3, n - 1}) c.lc.add_candidate(c.closure(to));
+  EXPECT_EQ(c.loop_edges(), 4);
+  EXPECT_FALSE(c.has_edge_to(wrong.to, wrong.measurement));
+}
+
+TEST(LoopCloserValidation, CorrectionBeyondTheChainsDriftIsRejected) {
+  // No drift at all: the chain is exact, so a candidate that moves a node by 1 m is a look-alike.
+  Chain c(validation_params(), 0.0);
+  const int n = static_cast<int>(c.truth.size());
+  for (int to : {n - 9, n - 6, n - 3}) c.lc.add_candidate(c.closure(to, {1.0, 0.0, 0.0}));
+  EXPECT_EQ(c.loop_edges(), 0);
+  EXPECT_EQ(c.lc.stats().loop_chain_rejected, 3);
+}
+
+TEST(LoopCloserValidation, TwoRivalGroupsAreBothHeld) {
+  // Two look-alike places, each with its own consistent group: neither is trusted.
+  Chain c(validation_params(), 0.0005);
+  const int n = static_cast<int>(c.truth.size());
+  for (int k = 0; k < 3; ++k) {
+    c.lc.add_candidate(c.closure(n - 28 + 2 * k));  // along one straight side
+    c.lc.add_candidate(c.closure(n - 27 + 2 * k, {0.0, 0.35, 0.0}));
+  }
+  EXPECT_EQ(c.lc.stats().loop_chain_rejected, 0);
+  EXPECT_EQ(c.loop_edges(), 0);
+  EXPECT_GT(c.lc.stats().loop_ambiguous, 0);
+}
+
+TEST(LoopCloserValidation, SeededRandomCasesNeverAcceptAnOutlier) {
+  for (uint32_t seed = 1; seed <= 20; ++seed) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    std::normal_distribution<double> g(0.0, 1.0);
+    Chain c(validation_params(), 0.0005 + 0.0015 * u(rng));
+    const int n = static_cast<int>(c.truth.size());
+    std::vector<PoseGraphEdge> wrong;
+    int accepted_right = 0;
+    for (int to = n - 20; to < n; to += 2) {
+      if (u(rng) < 0.3) {  // an outlier: 0.5-1 m off in a random direction, or 0.15-0.3 rad turned
+        const double a = 2 * M_PI * u(rng), r = 0.6 + 0.4 * u(rng);
+        const Pose2D off = u(rng) < 0.5 ? Pose2D{r * std::cos(a), r * std::sin(a), 0.0}
+                                        : Pose2D{0.0, 0.0, (u(rng) < 0.5 ? -1 : 1) * (0.2 + 0.15 * u(rng))};
+        wrong.push_back(c.closure(to, off));
+        c.lc.add_candidate(wrong.back());
+      } else {  // a true closure with the matcher's noise
+        c.lc.add_candidate(c.closure(to, {0.02 * g(rng), 0.02 * g(rng), 0.01 * g(rng)}));
+        ++accepted_right;
+      }
+    }
+    for (const auto& w : wrong)
+      EXPECT_FALSE(c.has_edge_to(w.to, w.measurement)) << "seed " << seed << " outlier to " << w.to << " of " << n;
+    if (accepted_right >= 5) {
+      EXPECT_GT(c.loop_edges(), 0) << "seed " << seed;
+    }
+  }
+}
+
+TEST(LoopCloserValidation, ResidualGateSwitchesOffAWrongEdge) {
+  LoopCloserParams p = validation_params();
+  p.loop_group_min_nodes = 1;  // no group test: every candidate is an edge at once
+  p.loop_consistency_xy_m = 1e3, p.loop_consistency_rad = 1e3;
+  p.loop_max_residual_sigmas = 5.0;
+  Chain c(p), reference(p);
+  const int n = static_cast<int>(c.truth.size());
+  for (int to = n - 20; to < n; to += 2) c.lc.add_candidate(c.closure(to)), reference.lc.add_candidate(c.closure(to));
+  const PoseGraphEdge wrong = c.closure(n - 11, {1.0, 0.0, 0.3});
+  c.lc.add_candidate(wrong);
+  c.lc.finish();
+  reference.lc.finish();
+  EXPECT_EQ(c.lc.stats().loop_edges_switched_off, 1);
+  EXPECT_EQ(reference.lc.stats().loop_edges_switched_off, 0);
+  EXPECT_FALSE(c.has_edge_to(wrong.to, wrong.measurement));
+  // Switched off and optimised again from the poses before: as if the wrong edge had never been.
+  EXPECT_LT(distance(c.lc.graph().nodes().back(), reference.lc.graph().nodes().back()), 1e-6);
+}
+
+TEST(LoopCloserValidation, BadParametersAndCandidatesAreNamed) {
+  LoopCloserParams p;
+  p.loop_group_min_nodes = 0;
+  try {
+    LoopCloser lc(p);
+    FAIL() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("loop_group_min_nodes"), std::string::npos) << e.what();
+  }
+  p = {};
+  p.loop_consistency_xy_m = -1;
+  EXPECT_THROW(validate(p), std::invalid_argument);
+  LoopCloser lc;
+  lc.add_node({}, {});
+  lc.add_node({0.2, 0, 0}, {});
+  EXPECT_THROW(lc.add_candidate({1, 0, {}, Eigen::Matrix3d::Identity(), true}), std::invalid_argument);
+  EXPECT_THROW(lc.add_candidate({0, 5, {}, Eigen::Matrix3d::Identity(), true}), std::invalid_argument);
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <cstring>
 #include <new>
 #include <sstream>
+#include <utility>
 
 #include "common/atomic_file.hpp"
 #include "common/text_input.hpp"
@@ -44,19 +45,24 @@ struct Cursor {
   }
 };
 
+// Said when the header is not five numbers, or the file is not text: the file given is something else
+// (a log, an image, a README), and the message says so before the detail.
+constexpr const char* kNotAMap = "not a map file: ";
+
 [[noreturn]] void fail(const std::string& name, int line, const std::string& what) {
   throw MapFileError(name + ":" + std::to_string(line) + ": " + what);
 }
 
 double parse_header_number(Cursor& c, const std::string& name, const char* field) {
   c.skip_inline_space();
-  if (c.p >= c.end || *c.p == '\n') fail(name, c.line, std::string("bad header: missing ") + field);
+  if (c.p >= c.end || *c.p == '\n') fail(name, c.line, std::string(kNotAMap) + "bad header: missing " + field);
   const std::string tok = c.token();
   char* endp = nullptr;
   errno = 0;
   const double v = std::strtod(tok.c_str(), &endp);
   if (endp == tok.c_str() || *endp != '\0' || errno != 0 || !std::isfinite(v))
-    fail(name, c.line, std::string("bad header: ") + field + " is not a number ('" + tok + "')");
+    fail(name, c.line,
+         std::string(kNotAMap) + "bad header: " + field + " is not a number (" + quote_excerpt(tok) + ")");
   return v;
 }
 
@@ -70,7 +76,9 @@ GridGeometry parse_header(Cursor& c, const std::string& name) {
   const double h = parse_header_number(c, name, "height");
   const double res = parse_header_number(c, name, "meters_per_cell");
   c.skip_inline_space();
-  if (c.p < c.end && *c.p != '\n') fail(name, c.line, "bad header: expected 5 numbers, found more");
+  if (c.p < c.end && *c.p != '\n')
+    fail(name, c.line,
+         std::string(kNotAMap) + "bad header: expected 5 numbers, found more (" + quote_excerpt(c.token()) + ")");
   if (w != std::floor(w) || h != std::floor(h)) fail(name, c.line, "bad header: width and height must be integers");
   // The size as written (a header may say 1e30: converting that to an integer would be undefined).
   std::ostringstream size;
@@ -109,11 +117,13 @@ OccupancyGrid parse_map(const std::string& text, const std::string& name) {
     errno = 0;
     const long v = std::strtol(start, &endp, 10);
     if (endp == start || (endp < c.end && !std::isspace(static_cast<unsigned char>(*endp)))) {
-      fail(name, c.line, "cell " + std::to_string(i) + " is not an integer ('" + c.token() + "')");
+      fail(name, c.line, "cell " + std::to_string(i) + " is not an integer (" + quote_excerpt(c.token()) + ")");
     }
-    if (errno != 0 || v < -128 || v > 127)
-      fail(name, c.line, "cell " + std::to_string(i) + " value " + std::string(start, static_cast<const char*>(endp)) +
-                             " is outside [-128, 127]");
+    if (errno != 0 || v < -128 || v > 127) {
+      std::string digits(start, static_cast<const char*>(endp));  // a sign and digits: only the length to bound
+      if (digits.size() > 24) digits = digits.substr(0, 24) + "...";
+      fail(name, c.line, "cell " + std::to_string(i) + " value " + digits + " is outside [-128, 127]");
+    }
     c.p = endp;
     cells[i] = static_cast<int8_t>(v < kLogOddsMin ? kLogOddsMin : v);
   }
@@ -123,12 +133,18 @@ OccupancyGrid parse_map(const std::string& text, const std::string& name) {
 }
 
 OccupancyGrid load_map(const std::string& path) {
+  int64_t file_bytes = -1;
+  ByteSource source;
+  try {
+    source = open_text_source(path, &file_bytes);  // a missing file or a directory: said as it is
+  } catch (const TextInputError& e) {
+    throw MapFileError(e.what());
+  }
   try {
     TextLimits limits;
     limits.max_line_bytes = kMaxHeaderBytes;
     limits.max_total_bytes = kMaxHeaderBytes + kMaxBytesPerCell * int64_t{kMaxMapSide} * kMaxMapSide;
-    int64_t file_bytes = -1;
-    LineReader in(path, open_text_source(path, &file_bytes), limits);
+    LineReader in(path, std::move(source), limits);
     // The header (after any blank lines) says how many cells follow: the file may be as long as they
     // need at a generous number of bytes per cell, and no longer.
     std::string text, line;
@@ -137,7 +153,7 @@ OccupancyGrid load_map(const std::string& path) {
       text += '\n';
       if (line.find_first_not_of(" \t\r\v\f") != std::string::npos) break;
       if (static_cast<int64_t>(text.size()) > kMaxHeaderBytes)
-        throw MapFileError(path + ":" + std::to_string(in.line_number()) + ": no header in the first " +
+        throw MapFileError(path + ":" + std::to_string(in.line_number()) + ": " + kNotAMap + "no header in the first " +
                            std::to_string(kMaxHeaderBytes) + " bytes");
     }
     Cursor c{text.data(), text.data() + text.size()};
@@ -148,7 +164,13 @@ OccupancyGrid load_map(const std::string& path) {
     in.read_rest(&text);
     return parse_map(text, path);
   } catch (const TextInputError& e) {
-    throw MapFileError(e.what());
+    // "PATH:LINE: what" from the reader (a byte that is not text, a line or file too long): a map is text.
+    const std::string what = e.what();
+    const std::string prefix = path + ":";
+    const std::size_t colon =
+        what.compare(0, prefix.size(), prefix) == 0 ? what.find(": ", prefix.size()) : std::string::npos;
+    if (colon == std::string::npos) throw MapFileError(what + " (" + kNotAMap + "not text)");
+    throw MapFileError(what.substr(0, colon) + ": " + kNotAMap + what.substr(colon + 2));
   } catch (const std::bad_alloc&) {
     throw MapFileError(path + ": out of memory reading the map");
   }

@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
+#include <utility>
 
 #include "slam/map_file.hpp"
 
@@ -45,6 +47,42 @@ TEST(MapFile, RejectsBadFilesWithTheReason) {
   EXPECT_NE(error_of("0 0 2 2 1\n1 2\n3 200\n").find("outside [-128, 127]"), std::string::npos);
   EXPECT_NE(error_of("0 0 2 2 1\n1 2\n3 4 5\n").find("more cells"), std::string::npos);
   EXPECT_EQ(error_of("0 0 2 2 1\n1 2\n3 -128\n"), "");
+}
+
+// A log, an image or a README given where a map belongs: the message says so, names the file and line,
+// and quotes no more than a short excerpt with every unprintable byte escaped.
+TEST(MapFile, AFileOfAnotherKindIsNotAMapFile) {
+  const std::string dir = ::testing::TempDir();
+  const std::string log = dir + "/like_a_log.map";
+  std::ofstream(log, std::ios::binary) << std::string("\xed\xa1\xda\x01\0\0\0\0\0\0\0\x05TRUE_POSE", 21);
+  const std::string high = dir + "/high_bytes.map";
+  std::ofstream(high, std::ios::binary) << std::string(1000, '\xff') << "\n";
+  const std::string readme = dir + "/README.md";
+  std::ofstream(readme) << "# botlab\n\nA suite of programs.\n";
+  using Case = std::pair<std::string, std::string>;  // the file, a detail its message must give
+  for (const auto& [path, detail] : {Case{log, "not a text file (byte 0x01 at offset 3)"},
+                                     Case{high, "origin_x is not a number ('\\xff\\xff"},
+                                     Case{readme, "origin_x is not a number ('#')"}}) {
+    try {
+      load_map(path);
+      ADD_FAILURE() << path << " read as a map";
+    } catch (const MapFileError& e) {
+      const std::string what = e.what();
+      EXPECT_EQ(what.rfind(path + ":1: not a map file: ", 0), 0u) << what;
+      EXPECT_NE(what.find(detail), std::string::npos) << what;
+      EXPECT_LT(what.size(), path.size() + 120) << what;
+      for (const char ch : what) EXPECT_TRUE(ch >= 0x20 && ch < 0x7f) << "unprintable byte in: " << what;
+    }
+  }
+}
+
+TEST(MapFile, ALongBadCellIsQuotedShort) {
+  const std::string e = error_of("0 0 2 1 1\n1 " + std::string(100000, 'z') + "\n");
+  EXPECT_NE(e.find("test.map:2: cell 1 is not an integer ('zzzz"), std::string::npos) << e.substr(0, 200);
+  EXPECT_LT(e.size(), 100u) << e.substr(0, 200);
+  const std::string big = error_of("0 0 2 1 1\n1 " + std::string(5000, '9') + "\n");
+  EXPECT_NE(big.find("is outside [-128, 127]"), std::string::npos) << big.substr(0, 200);
+  EXPECT_LT(big.size(), 100u) << big.substr(0, 200);
 }
 
 TEST(MapFile, MissingFileIsNamed) {

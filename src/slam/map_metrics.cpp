@@ -1,7 +1,9 @@
 #include "slam/map_metrics.hpp"
 
 #include <cmath>
-#include <deque>
+
+#include "common/grid_components.hpp"
+#include "common/nearest_cell.hpp"
 
 namespace botlab {
 namespace {
@@ -62,35 +64,14 @@ std::vector<uint8_t> reachable_free_cells(const OccupancyGrid& truth, const MapC
   // The seed: the free cell nearest to the start within the search radius.
   const CellIndex s = g.world_to_cell(p.start_x, p.start_y);
   const int r = static_cast<int>(std::ceil(p.start_search_radius_m / g.meters_per_cell));
+  const auto is_free = [&truth](int x, int y) { return truth.is_free(x, y); };
   CellIndex seed{};
-  int best = -1;
-  for (int dy = -r; dy <= r; ++dy) {
-    for (int dx = -r; dx <= r; ++dx) {
-      const int x = s.x + dx, y = s.y + dy, d2 = dx * dx + dy * dy;
-      if (d2 > r * r || !g.contains(x, y) || !truth.is_free(x, y)) continue;
-      if (best < 0 || d2 < best) {
-        best = d2;
-        seed = {x, y};
-      }
-    }
-  }
-  if (best < 0) return mask;
-  std::deque<CellIndex> queue{seed};
-  mask[g.index(seed)] = 1;
-  constexpr int kDx[4] = {1, -1, 0, 0};
-  constexpr int kDy[4] = {0, 0, 1, -1};
-  while (!queue.empty()) {
-    const CellIndex c = queue.front();
-    queue.pop_front();
-    for (int k = 0; k < 4; ++k) {
-      const int x = c.x + kDx[k], y = c.y + kDy[k];
-      if (!g.contains(x, y) || !truth.is_free(x, y)) continue;
-      uint8_t& m = mask[g.index(x, y)];
-      if (m) continue;
-      m = 1;
-      queue.push_back({x, y});
-    }
-  }
+  if (!nearest_cell(g, s, r, is_free, &seed)) return mask;
+  // The free cells 4-connected to it.
+  std::vector<int32_t> label;
+  label_components(g, Connectivity::kFour, is_free, &label);
+  const int32_t region = label[g.index(seed)];
+  for (std::size_t i = 0; i < mask.size(); ++i) mask[i] = label[i] == region ? 1 : 0;
   return mask;
 }
 

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <limits>
 
-#include "slam/ray_cast.hpp"
+#include "common/grid_traversal.hpp"
 
 namespace botlab {
 

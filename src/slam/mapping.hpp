@@ -23,11 +23,9 @@ namespace botlab {
 struct MappingParams {
   // Log-odds steps. botlab used kHitOdds = 3, kMissOdds = 1; we keep the hit at 3 and take 2 per
   // miss: a cell must be passed more than 1.5 times as often as it is hit to turn free. Range noise
-  // (1-2 cm) scatters a wall's end points over the cells around it; with 3:1 a cell in front of the
-  // wall hit by a quarter of the beams stays occupied and walls come out two cells thick (map
-  // correlation on the convex / drive-square / obstacle simulator logs with true poses: 0.886 / 0.887 /
-  // 0.905 with 3:1, 0.905 / 0.900 / 0.932 with 3:2, both with hit_depth_m 0.025). Free space saturates
-  // after ~64 scans; a wall cell is confidently occupied after a few scans.
+  // scatters a wall's end points over the cells around it; with 3:1 a cell in front of the wall hit by
+  // a quarter of the beams stays occupied and walls come out two cells thick, which 3:2 avoids. Free
+  // space saturates after ~64 scans; a wall cell is confidently occupied after a few scans.
   int hit_odds = 3;
   int miss_odds = 2;
   // Beams are used up to this range (botlab's 5 m). Longer beams clear along this length only: their
@@ -36,8 +34,7 @@ struct MappingParams {
   // The obstacle lies behind the surface a beam measured (PR Table 9.2's inverse sensor model with
   // the occupied region [z, z + alpha] rather than centred on z): the hit is marked at range +
   // hit_depth_m. Half a 5 cm cell: where a wall's surface lies on a cell boundary, range noise would
-  // otherwise split the end points between the wall cell and the free cell in front of it (0.683 /
-  // 0.708 / 0.663 without it, 3:1).
+  // otherwise split the end points between the wall cell and the free cell in front of it.
   float hit_depth_m = 0.025f;
   // No-return beams (range 0): true clears along max_range_m. Off by default: real and simulated
   // lidars drop returns on walls too (dark or glancing surfaces, ~2% of beams), and clearing through

@@ -81,8 +81,8 @@ struct ParticleFilterParams {
   // Roughening (Gordon et al. 1993): when a resampling draws its particles from fewer than this share
   // of distinct parents (1 = at every resampling), the copies are jittered. The odometry model spreads
   // particles almost only along the direction of travel; without this a cloud that collapsed a few cm
-  // to the side of the truth (e.g. after an injected particle won) has no spread to get back. 5 mm is
-  // well below the tracking error it prevents (tested: 4 mm mean in the test room, 10/10 kidnap seeds).
+  // to the side of the truth (e.g. after an injected particle won) has no spread to get back. The jitter
+  // is kept well below the tracking error it prevents.
   double roughen_below_unique_fraction = 1.0;
   double roughen_sigma_xy_m = 0.005;
   double roughen_sigma_theta_rad = 0.005;
@@ -91,7 +91,8 @@ struct ParticleFilterParams {
   double injection_global_fraction = 0.5;
   double injection_local_radius_m = 1.5;
   // Candidates drawn per injected particle, scored on the current scan and importance-resampled
-  // (mixture MCL): 1 = the book's blind random particles. 20 costs ~2 ms per lost scan at 100 injected.
+  // (mixture MCL, Thrun et al. 2001): 1 = the book's blind random particles; more candidates cost one scan
+  // scoring each, and only while the robot is lost.
   int injection_candidates_per_particle = 20;
 };
 // The filter's tuning by name ("action.*", "sensor.*"); particle count, seed and injection stay flags.

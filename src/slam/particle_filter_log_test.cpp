@@ -74,16 +74,16 @@ TEST(ParticleFilter, LocalizesTheRealMbotLog) {
   const std::string map = dir + "maps/drive_square_10mx10m_5cm.map";
   if (!std::filesystem::exists(log) || !std::filesystem::exists(map)) GTEST_SKIP() << "no " << log;
   // From (0, 0, 0), as slam_main does. The error against TRUE_POSE is dominated by the motion capture's
-  // timing (it lags the robot's clock by a variable 0.1-1 s: shifting it in time fits the scans better,
-  // and the estimate always fits them better than TRUE_POSE does) and a ~4 cm offset of its frame from
-  // the map's at rest; the estimate hardly changes with the filter's parameters. The 5 cm target is not
-  // met; this checks the figures reported (~9.5 cm mean) and that the scans fit well.
+  // timing (it lags the robot's clock by a variable delay: shifting it in time fits the scans better,
+  // and the estimate always fits them better than TRUE_POSE does) and an offset of its frame from the
+  // map's at rest; the estimate hardly changes with the filter's parameters. So this checks a loose bound
+  // on the error and that the scans fit well.
   const RealRun r = localize_log(log, map, {}, false);
   EXPECT_GT(r.scans, 100);
   EXPECT_LT(r.mean_pos, 0.15);
   EXPECT_GT(r.mean_quality, 1.4);
   // This log's utime stamps the END of each revolution: spreading the beams over the period before it
-  // fits the scans markedly better (mean log p per beam ~1.6 -> ~1.9).
+  // fits the scans markedly better (a higher mean log p per beam).
   ScanImportParams ends;
   ends.start_offset_s = -1.0;
   const RealRun e = localize_log(log, map, {}, false, ends);
@@ -92,7 +92,7 @@ TEST(ParticleFilter, LocalizesTheRealMbotLog) {
 }
 
 // The shipped simulator logs (data/, made by scripts/make_logs.sh), on their maps, default settings,
-// from (0, 0, 0): the targets (mean <= 3 cm, max <= 10 cm, mean heading <= 1.5 degrees).
+// from (0, 0, 0): the localization targets (mean <= 3 cm, max <= 10 cm, mean heading <= 1.5 degrees).
 TEST(ParticleFilter, ShippedSimulatorLogsLocalizeWithinTheTargets) {
   int ran = 0;
   for (const std::string name : {"obstacle_10mx10m_5cm", "drive_square_10mx10m_5cm"}) {

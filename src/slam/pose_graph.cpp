@@ -31,6 +31,7 @@ double robust_weight(double chi2, double delta, bool robust) {
 double PoseGraph::chi2(const PoseGraphParams& params) const {
   double s = 0;
   for (const auto& e : edges_) {
+    if (!e.enabled) continue;
     const Eigen::Vector3d err = edge_error(e);
     const double c = err.dot(e.information * err);
     s += robust_weight(c, params.huber_delta, e.robust) * c;
@@ -55,6 +56,7 @@ PoseGraphResult PoseGraph::optimize(const PoseGraphParams& params) {
     trip.clear();
     b.setZero();
     for (const auto& e : edges_) {
+      if (!e.enabled) continue;
       const Pose2D& xi = nodes_[e.from];
       const Pose2D& xj = nodes_[e.to];
       const double ci = std::cos(xi.theta), si = std::sin(xi.theta);

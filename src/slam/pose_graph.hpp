@@ -4,7 +4,7 @@
 // frame and its information matrix; the error of an edge is e = t2v(z_ij^-1 (+) (x_i^-1 (+) x_j)).
 // The normal equations are solved with Eigen's SimplicialLDLT. Edges marked robust are weighted by the
 // Huber kernel on sqrt(e' Omega e), so one wrong loop closure pulls with bounded force instead of
-// wrecking the map. Node 0 is held fixed (gauge).
+// wrecking the map; a disabled edge is left out. Node 0 is held fixed (gauge).
 #include <vector>
 
 #include <Eigen/Core>
@@ -18,6 +18,7 @@ struct PoseGraphEdge {
   Pose2D measurement;                                   // pose of `to` in the frame of `from`
   Eigen::Matrix3d information = Eigen::Matrix3d::Identity();
   bool robust = false;                                  // Huber-weighted (loop closures)
+  bool enabled = true;                                  // false: switched off (left out of the optimisation)
 };
 
 struct PoseGraphParams {
@@ -41,6 +42,7 @@ class PoseGraph {
   const std::vector<Pose2D>& nodes() const { return nodes_; }
   std::vector<Pose2D>& mutable_nodes() { return nodes_; }
   const std::vector<PoseGraphEdge>& edges() const { return edges_; }
+  void set_edge_enabled(std::size_t i, bool on) { edges_.at(i).enabled = on; }
   std::size_t size() const { return nodes_.size(); }
 
   PoseGraphResult optimize(const PoseGraphParams& params = {});

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <random>
 
+#include <stdexcept>
+
 #include <gtest/gtest.h>
 
 namespace botlab {
@@ -81,6 +83,20 @@ TEST(PoseGraph, FixesNodeZero) {
   l.graph.optimize();
   EXPECT_NEAR(l.graph.nodes()[0].x, 0.0, 1e-9);
   EXPECT_NEAR(l.graph.nodes()[0].theta, 0.0, 1e-9);
+}
+
+TEST(PoseGraph, DisabledEdgeIsLeftOut) {
+  // A wrong closure switched off: the result is the graph without it, exactly.
+  Loop good = make_loop(true, false), bad = make_loop(true, true);
+  bool found = false;
+  for (std::size_t i = 0; i < bad.graph.edges().size(); ++i)
+    if (bad.graph.edges()[i].robust && bad.graph.edges()[i].from == 5) bad.graph.set_edge_enabled(i, false), found = true;
+  ASSERT_TRUE(found);
+  good.graph.optimize();
+  bad.graph.optimize();
+  EXPECT_NEAR(max_error(bad), max_error(good), 1e-6);
+  EXPECT_NEAR(bad.graph.chi2(), good.graph.chi2(), 1e-6);
+  EXPECT_THROW(bad.graph.set_edge_enabled(bad.graph.edges().size(), false), std::out_of_range);
 }
 
 }  // namespace

@@ -13,14 +13,11 @@
 // minus (the distance to the nearest free centre minus half a cell). Bilinear interpolation between
 // centres is then 0 exactly on the faces, and a beam is scored by |d|: an end point behind the
 // surface (inside the wall) is as wrong as one the same distance in front of it (behind_weight).
-// Without the faces the optimum of the field is biased by up to half a cell. Without the inside half (the old table: -half a
-// cell in every obstacle cell, negative distances scored as 0) the response was one-sided: every end
-// point anywhere inside a wall scored as a perfect hit, so the likelihood had a flat top as wide as the
-// mapped wall is thick, poses could slide toward walls at no cost, and full SLAM, which maps each scan
-// at its estimate, thickened the walls it slid into and widened the plateau further. Measured in the
-// maze (explore_bench, seed 1): the most likely pose, started at the truth on the map built from the
-// true poses, scattered 5.5 mrad / 0.57 cm (sd) one-sided, 2.2 mrad / 0.33 cm two-sided; full SLAM with
-// PERFECT odometry drifted 0.27 m (map correlation 0.53) one-sided, 0.02 m (0.991) two-sided.
+// Without the faces the optimum of the field is biased by up to half a cell. Without the inside half
+// (negative distances scored as 0) the response is one-sided: every end point anywhere inside a wall
+// scores as a perfect hit, so the likelihood has a flat top as wide as the mapped wall is thick, poses
+// slide toward walls at no cost, and full SLAM, which maps each scan at its estimate, thickens the walls
+// it slid into and widens the plateau further (PR 6.4's field assumes end points outside obstacles).
 //
 // Speed: the distance field (slam/distance_field.hpp, exact Euclidean transform) is turned into a flat
 // table once per map change, so a beam costs one rigid transform, one bilinear lookup and one lookup
@@ -48,15 +45,14 @@ struct SensorModelParams {
   double z_hit = 0.9;
   double z_rand = 0.08;
   double z_max = 0.02;
-  // Spread of the hit component: map cell size (5 cm) plus the lidar's noise. Best on the shipped
-  // simulator logs; 0.05-0.1 give the same error on the real Mbot log.
+  // Spread of the hit component (PR 6.4's sigma_hit): the map's cell size plus the lidar's range noise.
   double sigma_hit_m = 0.05;
   // The lidar's maximum range (RPLidar A1: 12 m): random readings are uniform over [0, max_range_m].
   double max_range_m = 12.0;
   // Distances beyond this score like a random reading only; it also bounds the window recomputed
   // when the map changes. 10 sigma_hit is far in the tail of the Gaussian.
   double max_distance_m = 0.5;
-  // Score every n-th beam (a beam costs ~10 ns: a 300-beam scan at stride 1 is ~3 us per particle).
+  // Score every n-th beam: the cost per particle is linear in the beams scored.
   int beam_stride = 1;
   // Bilinear interpolation of the table between cell centres: sub-cell accuracy on a 5 cm grid.
   bool bilinear = true;
@@ -65,13 +61,10 @@ struct SensorModelParams {
   // Inside obstacles the signed distance is measured to the same surface.
   double surface_offset_cells = 0.5;
   // An end point behind the surface (inside an obstacle) scores as one in front of it at this many times
-  // its depth: 1 = the symmetric field, 0 = the old one-sided field (anywhere inside a wall is a perfect
-  // hit). 1 because any pull toward walls is compounded by full SLAM, which maps each scan at its
-  // estimate: maze full SLAM with perfect odometry (explore_bench, seed 1) ends with map correlation
-  // 0.991 / 0.677 / 0.626 / 0.530 at 1 / 0.25 / 0.1 / 0, max pose error 0.02 / 0.23 / 0.20 / 0.27 m.
-  // The real Mbot log (botlab_logs_test) wants the opposite: its lidar reads the near wall ~0.2 m long
-  // after a 1 m drive toward it (front range 1.46 -> 0.61 m, back range 1.68 -> 2.74 m), and full SLAM
-  // on it scores RMSE 9.8 / 4.9 / 4.35 / 4.4 cm at 1 / 0.25 / 0.1 / 0 (lag-followed truth).
+  // its depth: 1 = the symmetric field, 0 = the one-sided field (anywhere inside a wall is a perfect hit).
+  // 1 because any pull toward walls is compounded by full SLAM, which maps each scan at its estimate. A
+  // lidar that reads near walls long (the real Mbot's) wants a smaller weight, tolerant of end points
+  // inside walls; the figures for both are in docs/results.md.
   double behind_weight = 1.0;
   // A map cell is an obstacle when its log-odds is above this (botlab: > 0).
   int occupied_threshold = 0;

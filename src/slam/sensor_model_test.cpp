@@ -77,7 +77,7 @@ TEST(SensorModel, EndPointsBehindTheSurfaceScoreLikeThoseInFrontOfIt) {
 }
 
 // With noisy ranges the likelihood maximum of a scan in a dead-end corridor is the true pose, not a pose
-// pulled toward the walls (a one-sided field put it 6 mm toward the end wall).
+// pulled toward the walls (as a one-sided field does, SensorModelParams::behind_weight).
 TEST(SensorModel, TheLikelihoodMaximumInACorridorIsTheTruePose) {
   // A corridor along x, 0.9 m wide between 0.15 m walls, closed 1.5 m ahead of the robot and 4 m behind it.
   const std::vector<Box> boxes = {{-4.0, 0.45, 1.65, 0.6}, {-4.0, -0.6, 1.65, -0.45}, {1.5, -0.6, 1.65, 0.6},

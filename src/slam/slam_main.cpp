@@ -1,7 +1,8 @@
 // slam_main: botlab's SLAM process. Modes:
 //   --mapping-only                  map from the poses on SLAM_POSE (or --pose-channel TRUE_POSE) and LIDAR
 //   --localization-only FILE.map    Monte Carlo localization in a fixed map (ODOMETRY + LIDAR)
-//   (no mode flag)                  full particle-filter SLAM from (0, 0, 0) (ODOMETRY + LIDAR)
+//   (no mode flag)                  full SLAM from (0, 0, 0) (ODOMETRY + LIDAR): the particle filter, or with
+//                                   slam.front_end: scan_match graph SLAM's scan matching and pose graph
 // Live on the LCM URL by default (lcm-logplayer can drive it), or offline with --log IN.log --out DIR.
 #include <cmath>
 #include <iostream>
@@ -56,6 +57,8 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   app.add_option("--out", opt.out_dir,
                  "write map.map, map.png, map.pgm + map.yaml, slam.log and summary.json here (offline: required)");
+  app.add_option("--max-scans", opt.max_scans, "offline: only the log's first this many scans (0: all)")
+      ->capture_default_str()->check(CLI::NonNegativeNumber);
   app.add_option("--pose-channel", opt.pose_channel,
                  "mapping-only: the pose input (default: the SLAM pose channel; TRUE_POSE = ground truth)");
   // Without --map-width/--map-height/--map-origin the map grows as the robot goes (SlamParams::map_grows).
@@ -89,10 +92,11 @@ int main(int argc, char** argv) {
       ->group(mcl);
   app.add_option("--initial-pose", initial, "x y theta: the start pose (default 0 0 0)")->expected(3)->group(mcl);
   ParamSchema schema = slam_param_schema(&params);  // the knobs: --config FILE (YAML), --set KEY=VALUE
-  std::string loop_edges = slam_loop_edges_name(params.slam_loop_edges);
-  schema.add("loop.edges", &loop_edges,
-             "consecutive edges from 'match' (scan match on a local map) or 'filter' (the filter's estimates)",
-             {"match", "filter"});
+  std::string front_end = slam_front_end_name(params.front_end);
+  schema.add("slam.front_end", &front_end,
+             "full SLAM's front end: 'filter' (the particle filter) or 'scan_match' (scan matching against a "
+             "local map, with its pose graph, loop closure and the graph: keys)",
+             {"filter", "scan_match"});
   ConfigFlags config;
   config.add_to(app);
   app.add_flag("--no-progress", no_progress, "no progress bar");
@@ -105,14 +109,9 @@ int main(int argc, char** argv) {
   add_channel_flags(app, opt.channels);
   add_lcm_url_flag(app, lcm_url);
   CLI11_PARSE(app, argc, argv);
-  try {
-    if (config.apply(schema, "slam_main")) return 0;
-  } catch (const ConfigError& e) {
-    std::cerr << "slam_main: " << e.what() << "\n";
-    return 2;
-  }
+  if (const auto status = config.exit_status(schema, "slam_main")) return *status;
   opt.progress = !no_progress;
-  params.slam_loop_edges = loop_edges == "filter" ? SlamLoopEdges::kFilterDelta : SlamLoopEdges::kLocalMatch;
+  params.front_end = front_end == "scan_match" ? SlamFrontEnd::kScanMatch : SlamFrontEnd::kFilter;
 
   if (mapping_only && !localization_map.empty()) {
     std::cerr << "slam_main: --mapping-only and --localization-only exclude each other\n";

@@ -7,38 +7,16 @@
 #include <cstdio>
 #include <cstring>
 #include <iostream>
+#include <map>
 #include <stdexcept>
 #include <vector>
 
 #include "common/lcm_log.hpp"
+#include "common/progress_bar.hpp"
 #include "common/time_utils.hpp"
 
 namespace botlab {
 namespace {
-
-// A one-line progress bar on stderr, redrawn when the percentage changes.
-class ProgressBar {
- public:
-  explicit ProgressBar(bool enabled) : enabled_(enabled) {}
-  void update(double fraction, int64_t scans) {
-    if (!enabled_) return;
-    const int pct = static_cast<int>(fraction * 100.0);
-    if (pct == last_pct_) return;
-    last_pct_ = pct;
-    constexpr int kWidth = 40;
-    const int fill = pct * kWidth / 100;
-    std::fprintf(stderr, "\r[%.*s%*s] %3d%%  %lld scans", fill, "========================================",
-                 kWidth - fill, "", pct, static_cast<long long>(scans));
-    std::fflush(stderr);
-  }
-  void done() {
-    if (enabled_ && last_pct_ >= 0) std::fprintf(stderr, "\n");
-  }
-
- private:
-  bool enabled_;
-  int last_pct_ = -1;
-};
 
 volatile std::sig_atomic_t g_stop_signal = 0;
 extern "C" void on_stop_signal(int sig) { g_stop_signal = sig; }
@@ -77,7 +55,13 @@ OfflineResult run_slam_offline(const std::string& log_path, const SlamRunOptions
     processing_s += monotonic_seconds() - t0;
   };
   const std::string pose_channel = opt.input_pose_channel();
-  reader.on<lidar_t>(opt.channels.lidar, [&](const lidar_t& m, int64_t t) { timed([&] { system.on_lidar(m, t); }); });
+  reader.on<lidar_t>(opt.channels.lidar, [&](const lidar_t& m, int64_t t) {
+    if (opt.max_scans > 0 && system.stats().scans_received >= opt.max_scans) return;
+    timed([&] { system.on_lidar(m, t); });
+  });
+  // The channels the log has, to name them when the lidar channel is not among them.
+  std::map<std::string, int64_t> channel_events;
+  reader.on_any([&](const std::string& channel, const void*, int, int64_t) { ++channel_events[channel]; });
   // Ground truth for the error statistics of localization and SLAM (not part of the processing time).
   std::vector<TimedPose> truth;
   const bool estimating = params.mode != SlamMode::kMappingOnly;
@@ -92,15 +76,17 @@ OfflineResult run_slam_offline(const std::string& log_path, const SlamRunOptions
     reader.on<odometry_t>(opt.channels.odometry,
                           [&](const odometry_t& m, int64_t t) { timed([&] { system.on_odometry(m, t); }); });
 
-  ProgressBar bar(opt.progress && !opt.quiet && isatty(STDERR_FILENO));
+  ProgressBar bar(opt.progress && !opt.quiet);
   const double wall0 = monotonic_seconds();
   int64_t events = 0;
-  while (signals.caught() == 0 && reader.step()) {
-    if ((++events & 63) == 0) bar.update(reader.progress(), system.stats().scans_processed);
+  // With max_scans, reading goes on until the last of them is processed (its odometry has come).
+  const auto enough = [&] { return opt.max_scans > 0 && system.stats().scans_processed >= opt.max_scans; };
+  while (signals.caught() == 0 && !enough() && reader.step()) {
+    if ((++events & 63) == 0) bar.update(reader.progress(), system.stats().scans_processed, "scans");
   }
   const int stop_signal = signals.caught();
   timed([&] { system.finish(reader.stats().last_utime); });
-  bar.update(1.0, system.stats().scans_processed);
+  bar.update(1.0, system.stats().scans_processed, "scans");
   bar.done();
   const double wall_s = monotonic_seconds() - wall0;
 
@@ -140,11 +126,18 @@ OfflineResult run_slam_offline(const std::string& log_path, const SlamRunOptions
                  static_cast<long long>(r.stats.scans_processed), wall_s, duration_s,
                  r.summary["real_time_factor"].get<double>(), r.summary["ms_per_scan"].get<double>(),
                  opt.out_dir.empty() ? "" : " -> ", opt.out_dir.c_str());
-    if (r.stats.scans_processed == 0)
-      std::fprintf(stderr, "slam_main: warning: no scan was mapped (channels %s + %s in %s?)\n",
-                   opt.channels.lidar.c_str(), estimating ? opt.channels.odometry.c_str() : pose_channel.c_str(),
-                   log_path.c_str());
-    if (r.summary.contains("error") && !r.summary["error"].is_null())
+    if (r.stats.scans_received == 0) {
+      std::string names;
+      for (const auto& [name, count] : channel_events) names += (names.empty() ? "" : ", ") + name;
+      std::fprintf(stderr, "slam_main: no scan was read on channel %s; %s has %s (--lidar-channel NAME)\n",
+                   opt.channels.lidar.c_str(), log_path.c_str(),
+                   names.empty() ? "no event" : ("the channels " + names).c_str());
+    } else if (r.stats.scans_processed == 0) {
+      std::fprintf(stderr, "slam_main: warning: no scan was mapped (%lld read on %s; poses on %s in %s?)\n",
+                   static_cast<long long>(r.stats.scans_received), opt.channels.lidar.c_str(),
+                   estimating ? opt.channels.odometry.c_str() : pose_channel.c_str(), log_path.c_str());
+    }
+    if (r.stats.scans_processed > 0 && r.summary.contains("error") && !r.summary["error"].is_null())
       std::fprintf(stderr, "slam_main: error vs %s: mean %.2f cm, RMSE %.2f cm, max %.2f cm, heading mean %.2f deg\n",
                    opt.channels.true_pose.c_str(), 100 * r.summary["error"]["mean_m"].get<double>(),
                    100 * r.summary["error"]["rmse_m"].get<double>(), 100 * r.summary["error"]["max_m"].get<double>(),

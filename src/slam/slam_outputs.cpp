@@ -139,12 +139,12 @@ nlohmann::json slam_summary(const SlamSystem& system) {
                     {"sigma_hit_m", f.sensor.sigma_hit_m}, {"max_distance_m", f.sensor.max_distance_m},
                     {"beam_stride", f.sensor.beam_stride}}}};
     j["scans_mapped"] = s.scans_mapped;
+    if (p.mode == SlamMode::kFullSlam) j["stationary"] = system.stationary();
     if (p.mode == SlamMode::kFullSlam)
       j["slam"] = {{"map_min_trans_m", p.slam_map_min_trans_m}, {"map_min_rot_rad", p.slam_map_min_rot_rad},
-                   {"refine", p.slam_refine}, {"match_min_score", p.slam_match_min_score},
-                   {"matches_accepted", s.matches_accepted}, {"matches_rejected", s.matches_rejected}};
+                   {"front_end", slam_front_end_name(p.front_end)}};
     if (system.loop_closure_ran())
-      j["loop_closure"] = {{"edges", slam_loop_edges_name(p.slam_loop_edges)}, {"nodes", s.graph_nodes},
+      j["loop_closure"] = {{"nodes", s.graph_nodes},
                            {"loop_attempts", s.loop_attempts}, {"loop_closures", s.loop_closures},
                            {"optimizations", s.optimizations}, {"local_matches_rejected", s.local_matches_rejected},
                            {"max_correction_m", s.max_correction_m}};
@@ -181,7 +181,7 @@ void add_trajectory_results(const std::string& out_dir, const SlamSystem& system
     if (system.loop_closure_ran()) write_tum((d / "trajectory_optimized.tum").string(), system.optimized_trajectory());
     if (!truth.empty()) write_tum((d / "truth.tum").string(), truth);
   }
-  if (truth.empty()) {
+  if (truth.empty() || system.trajectory().empty()) {  // nothing to score: no figure, not a zero
     (*summary)["error"] = nullptr;
     return;
   }

@@ -23,6 +23,7 @@ struct SlamRunOptions {
   std::string out_dir;       // empty: write nothing
   bool progress = true;      // a progress bar on stderr when it is a terminal (offline)
   bool quiet = false;        // no warnings or final line on stderr
+  int64_t max_scans = 0;     // offline: read only the first this many scans (0: all)
   const std::string& input_pose_channel() const { return pose_channel.empty() ? channels.slam_pose : pose_channel; }
 };
 

@@ -23,11 +23,6 @@ ParamSchema slam_param_schema(SlamParams* p) {
       .add("slam.map_min_trans_m", &p->slam_map_min_trans_m, "full SLAM maps a scan after this much motion, m",
            non_negative())
       .add("slam.map_min_rot_rad", &p->slam_map_min_rot_rad, "... or this much rotation, rad", non_negative())
-      .add("slam.refine", &p->slam_refine, "refine the estimate by scan-to-map matching before mapping")
-      .add("slam.match_min_score", &p->slam_match_min_score, "refinement: accept matches scoring above this")
-      .add("slam.match_window_m", &p->slam_match.window_xy_m, "refinement: search window, +- m", positive())
-      .add("slam.match_window_rad", &p->slam_match.window_theta_rad, "refinement: search window, +- rad",
-           positive())
       .add("loop.enabled", &p->slam_loop_closure, "pose graph with loop closures; the map is rebuilt at the "
            "optimised poses")
       .add("loop.live_correction", &p->slam_loop_live_correction,
@@ -35,8 +30,6 @@ ParamSchema slam_param_schema(SlamParams* p) {
       .add("loop.loosen_snaps", &p->slam_loop_loosen_snaps,
            "filter edges as loose as their disagreement with odometry")
       .add("loop.beam_stride", &p->slam_loop_beam_stride, "matching points: every n-th beam", between(1, 1000))
-      .add("loop.local_map_nodes", &p->slam_loop_local_map_nodes, "nodes in the local map of edges 'match'",
-           between(1, 100000))
       .add("loop.edge_sigma_m", &p->slam_loop_match_sigma_xy_m, "consecutive-edge standard deviation, m",
            positive())
       .add("loop.edge_sigma_rad", &p->slam_loop_match_sigma_theta_rad, "consecutive-edge standard deviation, rad",
@@ -50,6 +43,7 @@ ParamSchema slam_param_schema(SlamParams* p) {
       .add("loop.min_slide_drop", &p->slam_loop.loop_min_slide_drop,
            "reject loop matches whose score drops less than this a little off (a corridor)", non_negative())
       .add("loop.window_m", &p->slam_loop.loop_match.window_xy_m, "loop search window, +- m", positive());
+  s.add_all("graph", graph_slam_param_schema(&p->graph));  // the scan-matching front end
   return s;
 }
 
@@ -62,10 +56,10 @@ const char* slam_mode_name(SlamMode mode) {
   return "?";
 }
 
-const char* slam_loop_edges_name(SlamLoopEdges e) {
-  switch (e) {
-    case SlamLoopEdges::kFilterDelta: return "filter";
-    case SlamLoopEdges::kLocalMatch: return "match";
+const char* slam_front_end_name(SlamFrontEnd f) {
+  switch (f) {
+    case SlamFrontEnd::kFilter: return "filter";
+    case SlamFrontEnd::kScanMatch: return "scan_match";
   }
   return "?";
 }
@@ -115,9 +109,7 @@ SlamSystem::SlamSystem(const SlamParams& params, SlamOutputs outputs)
       odometry_clock_(params.stream_clock),
       pose_clock_(params.stream_clock),
       filter_(params.pf),
-      matcher_(params.slam_match),
-      loop_(params.slam_loop),
-      local_matcher_(params.slam_loop_local_match) {
+      loop_(params.slam_loop) {
   if (params_.mode == SlamMode::kLocalizationOnly) {
     if (params_.localization_map.geometry().num_cells() == 0)
       throw std::invalid_argument("localization-only needs a map (localization_map is empty)");
@@ -157,6 +149,8 @@ SlamSystem::SlamSystem(const SlamParams& params, SlamOutputs outputs)
     // The first pose defines the map frame: every particle starts exactly there.
     filter_.initialize_at(params_.initial_pose);
     for (std::size_t i = 0; i < filter_.particles().size(); ++i) filter_.set_particle_pose(i, params_.initial_pose);
+    if (params_.front_end == SlamFrontEnd::kScanMatch)
+      scan_match_ = std::make_unique<ScanMatchSlam>(params_.graph, mapping_params_for(params_), params_.initial_pose);
   }
 }
 
@@ -305,6 +299,10 @@ void SlamSystem::on_odometry(const odometry_t& msg, int64_t event_utime) {
 
 void SlamSystem::finish(int64_t event_utime) {
   process_ready(event_utime, true);
+  if (scan_match_ && scan_match_->finish(&map_)) {
+    map_dirty_ = true;
+    stats_.optimizations = scan_match_->graph_slam().stats().optimizations;
+  }
   if (loop_closure_ran() && loop_.stats().loop_closures > 0) {
     // The closures since the last optimisation are not wasted (and the final map is rebuilt).
     const Pose2D before = loop_.graph().nodes().back();
@@ -312,8 +310,38 @@ void SlamSystem::finish(int64_t event_utime) {
     if (loop_.finish()) apply_optimization(before);
     stats_.optimizations = loop_.stats().optimizations;
   }
+  if (stationary())
+    warn_once("stationary", "the robot never moved (its odometry stayed within " +
+                                std::to_string(params_.slam_map_min_trans_m) + " m and " +
+                                std::to_string(params_.slam_map_min_rot_rad) + " rad of the first scan's): full "
+                                "SLAM mapped only what the first scan saw");
   if (map_dirty_) publish_map(last_map_utime_, event_utime);
 }
+
+namespace {
+// A scan swept in a small part of the scan period (a lidar that sweeps half a turn and pauses): the pose
+// stream's difference across so short a span is mostly its own stamp jitter (messages stamped on arrival,
+// in bursts; scans too), not motion, and reading it at the sweep's end jumps past poses that arrived after
+// the scan. The scan is placed at the pose of its own stamp, and its motion within the sweep is the pose
+// stream's mean velocity over the last scan period (PR 5.4: odometry as a relative motion between two
+// well-separated times). Back-to-back scans (a rotating lidar) keep the poses at their own start and end.
+bool short_sweep_poses(const LaserScan& scan, const PoseBuffer& poses, double period_s, Pose2D* start,
+                       Pose2D* end) {
+  const int64_t t0 = scan.start_utime(), t1 = scan.end_utime();
+  const double span = static_cast<double>(t1 - t0), period = 1e6 * period_s;
+  if (!(span > 0.0) || !(2.0 * span < period)) return false;
+  const auto at_stamp = poses.at(scan.utime);
+  const auto before = poses.at(scan.utime - static_cast<int64_t>(period));
+  if (!at_stamp || !before) return false;
+  const Pose2D motion = relative(*before, *at_stamp);  // over one period, ending at the stamp
+  auto advanced = [&](int64_t t) {
+    return compose(*at_stamp, interpolate(Pose2D{}, motion, static_cast<double>(t - scan.utime) / period));
+  };
+  *start = advanced(t0);
+  *end = advanced(t1);
+  return true;
+}
+}  // namespace
 
 void SlamSystem::process_ready(int64_t event_utime, bool at_end) {
   // Mapping-only places scans by the pose input; localization and SLAM by odometry (the action model).
@@ -324,10 +352,13 @@ void SlamSystem::process_ready(int64_t event_utime, bool at_end) {
     if (poses.empty() && !at_end) return;
     // Wait until the pose stream has passed the end of the scan (the end pose is interpolated, not guessed).
     if (!at_end && poses.back().utime < s.end_utime()) return;
-    const auto start = poses.at(s.start_utime());
-    const auto end = poses.at(s.end_utime());
+    auto start = poses.at(s.start_utime());
+    auto end = poses.at(s.end_utime());
+    // Scans stamped in bursts measure periods far shorter than the lidar's: the nominal one is a floor.
+    const double period_s = std::max(stats_.last_scan_period_s, params_.scan_import.scan_period_s);
+    const bool short_sweep = start && end && short_sweep_poses(s, poses, period_s, &*start, &*end);
     if (start && end) {
-      if (params_.deskew_turn_rate_changes) {
+      if (params_.deskew_turn_rate_changes && !short_sweep) {
         deskew_heading_changes(s, poses, *start, *end, &deskewed_);
         process_scan(deskewed_, *start, *end, event_utime);
       } else {
@@ -349,11 +380,10 @@ void SlamSystem::deskew_heading_changes(const LaserScan& scan, const PoseBuffer&
                                         const Pose2D& end, LaserScan* out) {
   // The moving laser scan places beam i at the pose interpolated linearly in time between the scan's start
   // and end poses: a constant turn rate. A controller that speeds a turn in place up or down within a scan
-  // (6 rad/s^2 over 0.2 s) leaves the heading up to ~0.03 rad off that line mid-scan, which skews the scan
-  // (measured in the maze: 0.01-0.03 rad heading errors after every turn, baked into the map by full SLAM).
-  // The pose stream (50 Hz odometry) knows the heading at each beam's time: its deviation from the line is
-  // folded into the beam's angle (the beam points along pose.theta - theta). Position deviations from the
-  // line are a few millimetres at the robot's accelerations and are left to the interpolation.
+  // leaves the heading off that line mid-scan, which skews the scan (and full SLAM bakes it into the map).
+  // The pose stream (odometry, faster than the scans) knows the heading at each beam's time: its
+  // deviation from the line is folded into the beam's angle (the beam points along pose.theta - theta).
+  // Position deviations from the line are small at the robot's accelerations and are left to the interpolation.
   *out = scan;
   const int64_t t0 = scan.start_utime(), t1 = scan.end_utime();
   if (t1 <= t0) return;
@@ -382,6 +412,16 @@ void SlamSystem::map_scan(const LaserScan& scan, const Pose2D& start, const Pose
   } else {
     ms = mapper_.update(scan, start, end, &map_);
   }
+  count_mapping(ms);
+  map_dirty_ = true;
+  filter_map_stale_ = true;
+  last_mapped_pose_ = end;
+  have_mapped_ = true;
+  ++stats_.scans_mapped;
+  if (graph) add_to_graph(map_rays_, end, odom_end);
+}
+
+void SlamSystem::count_mapping(const MappingStats& ms) {
   stats_.hits_outside_map += ms.hits_outside;
   stats_.beams_from_outside += ms.origins_outside;
   if (ms.grew) ++stats_.map_growths;
@@ -392,13 +432,24 @@ void SlamSystem::map_scan(const LaserScan& scan, const Pose2D& start, const Pose
   else if (ms.hits_outside > 0)
     warn_once("clip", "beam end points fall outside the map, which is clipped (not grown); use a larger map "
                       "size, or no fixed size so that it grows, to keep them (the count is in the summary)");
-  map_dirty_ = true;
-  filter_map_stale_ = true;
-  match_grid_stale_ = true;
-  last_mapped_pose_ = end;
-  have_mapped_ = true;
-  ++stats_.scans_mapped;
-  if (graph) add_to_graph(map_rays_, end, odom_end);
+}
+
+Pose2D SlamSystem::match_scan(const LaserScan& scan, const Pose2D& odom_start, const Pose2D& odom_end) {
+  MappingStats ms;
+  const ScanMatchSlamStep step = scan_match_->add_scan(scan, odom_start, odom_end, &map_, &ms);
+  count_mapping(ms);
+  if (step.map_changed) {
+    map_dirty_ = true;
+    have_mapped_ = true;
+    ++stats_.scans_mapped;
+  }
+  const GraphSlamStats& g = scan_match_->graph_slam().stats();
+  stats_.graph_nodes = g.nodes;
+  stats_.loop_attempts = g.loop_attempts;
+  stats_.loop_closures = g.loop_closures;
+  stats_.optimizations = g.optimizations;
+  stats_.local_matches_rejected = g.local_matches_rejected;
+  return step.pose;
 }
 
 void SlamSystem::add_to_graph(const std::vector<ScanRay>& rays, const Pose2D& pose, const Pose2D& odom_end) {
@@ -423,25 +474,11 @@ void SlamSystem::add_to_graph(const std::vector<ScanRay>& rays, const Pose2D& po
   Eigen::Matrix3d info = information_from_sigmas(params_.slam_loop_match_sigma_xy_m, params_.slam_loop_match_sigma_theta_rad);
   if (n > 0) {
     const Pose2D prev = loop_.graph().nodes()[n - 1];
-    if (params_.slam_loop_edges == SlamLoopEdges::kFilterDelta) {
-      z = relative(prev, pose);
-      if (params_.slam_loop_loosen_snaps) {
-        const Pose2D d = relative(relative(last_node_odom_, odom_end), z);
-        info = information_from_sigmas(std::max(params_.slam_loop_match_sigma_xy_m, std::hypot(d.x, d.y)),
-                                       std::max(params_.slam_loop_match_sigma_theta_rad, std::fabs(d.theta)));
-      }
-    } else {
-      const Pose2D guess = compose(prev, relative(last_node_odom_, odom_end));
-      loop_.recent_points(params_.slam_loop_local_map_nodes, &local_points_);
-      local_map_ = MatchGrid::from_points(local_points_, params_.slam_loop_local_grid);
-      const ScanMatchResult m = local_matcher_.match(node_points_, guess, local_map_);
-      if (m.score >= params_.slam_loop_local_min_score) {
-        z = relative(prev, m.pose);
-      } else {
-        z = relative(prev, guess);
-        info = information_from_sigmas(params_.slam_loop_odom_sigma_xy_m, params_.slam_loop_odom_sigma_theta_rad);
-        ++stats_.local_matches_rejected;
-      }
+    z = relative(prev, pose);
+    if (params_.slam_loop_loosen_snaps) {
+      const Pose2D d = relative(relative(last_node_odom_, odom_end), z);
+      info = information_from_sigmas(std::max(params_.slam_loop_match_sigma_xy_m, std::hypot(d.x, d.y)),
+                                     std::max(params_.slam_loop_match_sigma_theta_rad, std::fabs(d.theta)));
     }
   }
   loop_.add_node(pose, node_points_);
@@ -473,11 +510,11 @@ void SlamSystem::apply_optimization(const Pose2D& newest_before) {
   filter_.set_map(map_);
   filter_has_map_ = true;
   filter_map_stale_ = false;
-  match_grid_stale_ = true;
   map_dirty_ = true;
 }
 
 std::vector<TimedPose> SlamSystem::optimized_trajectory() const {
+  if (scan_match_) return scan_match_->optimized_trajectory();
   std::vector<TimedPose> out;
   if (!loop_closure_ran()) return out;
   out.reserve(trajectory_.size());
@@ -517,28 +554,17 @@ Pose2D SlamSystem::localize(const LaserScan& scan, const Pose2D& odom_start, con
   const LaserScan& scored = slam && params_.slam_ignore_unmapped_beams ? gate_unmapped_beams(scan, odom_start, odom_end)
                                                                         : scan;
   last_odom_end_ = odom_end;
-  Pose2D est;
-  if (slam && params_.slam_refine) {
-    // update() split open: predict, weight, refine the estimate on the map, resample.
-    const bool moved = filter_.predict(odom_end);
-    if (!moved && weighted_once_ && params_.pf.skip_update_when_stationary) return filter_.estimate();
-    filter_.weight(scored, odom_start, odom_end);
-    weighted_once_ = true;
-    est = refine_on_map(scan, odom_start, odom_end, filter_.estimate());
-    filter_.resample_if_needed();
-  } else {
-    est = filter_.update(scored, odom_start, odom_end);
-    if (slam && params_.slam_ml_estimate) {
-      // The filter's estimate (the weighted mean near the best particle) is replaced by the most likely
-      // pose of this scan on the map; a scan the filter did not weight keeps the last one, moved by the
-      // odometry since (a stationary robot: the same pose; a scan without returns: the
-      // pose follows odometry instead of freezing).
-      if (filter_.quality().updated) est = most_likely_pose(est);
-      else if (have_ml_estimate_) est = compose(ml_estimate_, relative(ml_odom_, odom_end));
-      ml_estimate_ = est;
-      ml_odom_ = odom_end;
-      have_ml_estimate_ = true;
-    }
+  Pose2D est = filter_.update(scored, odom_start, odom_end);
+  if (slam && params_.slam_ml_estimate) {
+    // The filter's estimate (the weighted mean near the best particle) is replaced by the most likely
+    // pose of this scan on the map; a scan the filter did not weight keeps the last one, moved by the
+    // odometry since (a stationary robot: the same pose; a scan without returns: the
+    // pose follows odometry instead of freezing).
+    if (filter_.quality().updated) est = most_likely_pose(est);
+    else if (have_ml_estimate_) est = compose(ml_estimate_, relative(ml_odom_, odom_end));
+    ml_estimate_ = est;
+    ml_odom_ = odom_end;
+    have_ml_estimate_ = true;
   }
   const FilterQuality& q = filter_.quality();
   if (q.updated) {
@@ -568,9 +594,8 @@ Pose2D SlamSystem::most_likely_pose(const Pose2D& start) {
   // Pattern search (coordinate ascent with halving steps) on the filter's own sensor model, on the scan
   // it has just weighted, untempered. The weighted mean of a tempered cloud is the posterior's mean,
   // which sits off the most likely pose wherever the likelihood is lopsided (a corridor's end, a
-  // doorway): in the maze's start cell by 6 mm and 6 mrad on the true map. Full SLAM maps each scan at
-  // its estimate, so such an offset is added to the map scan after scan; the most likely pose is not
-  // biased that way (within 1-2 mrad on the true map). Costs ~100 likelihood evaluations (~0.3 ms).
+  // doorway). Full SLAM maps each scan at its estimate, so such an offset is added to the map scan after
+  // scan; the most likely pose is not biased that way. A few dozen likelihood evaluations per scan.
   const SensorModel& sm = filter_.sensor_model();
   Pose2D p = start;
   double best = sm.log_likelihood(p);
@@ -635,28 +660,6 @@ const LaserScan& SlamSystem::gate_unmapped_beams(const LaserScan& scan, const Po
   return gated_;
 }
 
-Pose2D SlamSystem::refine_on_map(const LaserScan& scan, const Pose2D& odom_start, const Pose2D& odom_end,
-                                 const Pose2D& estimate) {
-  build_moving_scan(scan, odom_start, odom_end, MovingScanParams{params_.slam_match_beam_stride}, &rays_);
-  scan_end_points(rays_, static_cast<float>(params_.scan_import.min_range_m),
-                  static_cast<float>(params_.pf.sensor.max_range_m), 1, &points_);
-  if (static_cast<int>(points_.size()) < params_.slam_match_min_points) return estimate;
-  if (match_grid_stale_) {
-    MatchGridParams gp;
-    gp.meters_per_cell = map_.geometry().meters_per_cell;
-    match_grid_ = MatchGrid::from_grid(map_, gp);
-    match_grid_stale_ = false;
-  }
-  const ScanMatchResult m = matcher_.match(points_, estimate, match_grid_);
-  if (m.score < params_.slam_match_min_score) {
-    ++stats_.matches_rejected;
-    return estimate;
-  }
-  ++stats_.matches_accepted;
-  filter_.set_particle_pose(filter_.best_index(), m.pose);
-  return m.pose;
-}
-
 void SlamSystem::process_scan(const LaserScan& scan, const Pose2D& start, const Pose2D& end, int64_t event_utime) {
   // Mapping-only: start and end are the given poses. Localization and full SLAM: they are odometry,
   // and the estimate replaces the end pose; the start pose keeps odometry's motion within the scan
@@ -664,7 +667,10 @@ void SlamSystem::process_scan(const LaserScan& scan, const Pose2D& start, const 
   Pose2D s_pose = start, e_pose = end;
   bool map_it = true;
   const bool estimated = params_.mode != SlamMode::kMappingOnly;
-  if (estimated) {
+  if (scan_match_) {
+    e_pose = match_scan(scan, start, end);
+    map_it = false;
+  } else if (estimated) {
     e_pose = localize(scan, start, end, &map_it);
     s_pose = compose(e_pose, relative(end, start));
   }
@@ -673,18 +679,24 @@ void SlamSystem::process_scan(const LaserScan& scan, const Pose2D& start, const 
   if (corrected_) e_pose = compose(pending_correction_, e_pose);  // a loop closure moved the map frame
   if (estimated) {
     trajectory_.push_back({scan.end_utime(), e_pose});
-    if (loop_closure_ran()) {
+    if (loop_closure_ran() && !scan_match_) {
       const int node = static_cast<int>(loop_.graph().size()) - 1;
       traj_node_.push_back(node);
       traj_from_node_.push_back(node < 0 ? Pose2D{} : relative(loop_.graph().nodes()[node], e_pose));
     }
+  }
+  if (params_.mode == SlamMode::kFullSlam) {
+    if (stats_.scans_processed == 0) first_odom_end_ = end;
+    const Pose2D d = relative(first_odom_end_, end);
+    stats_.robot_moved = stats_.robot_moved || std::hypot(d.x, d.y) >= params_.slam_map_min_trans_m ||
+                         std::fabs(d.theta) >= params_.slam_map_min_rot_rad;
   }
   if (stats_.scans_processed == 0) stats_.first_scan_utime = scan.utime;
   stats_.last_scan_utime = scan.utime;
   ++stats_.scans_processed;
   if (map_dirty_) last_map_utime_ = scan.utime;
   if (params_.publish_pose && out_.pose) out_.pose(pose_to_msg({scan.utime, e_pose}), event_utime);
-  if (estimated && params_.particles_every_n_scans > 0 &&
+  if (estimated && !scan_match_ && params_.particles_every_n_scans > 0 &&
       stats_.scans_processed % params_.particles_every_n_scans == 0)
     publish_particles(scan.utime, event_utime);
   const bool fixed_map = params_.mode == SlamMode::kLocalizationOnly;

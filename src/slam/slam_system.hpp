@@ -21,6 +21,7 @@
 #include <cstdint>
 #include <deque>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -39,6 +40,7 @@
 #include "slam/mapping.hpp"
 #include "slam/occupancy_grid.hpp"
 #include "slam/particle_filter.hpp"
+#include "slam/scan_match_slam.hpp"
 #include "slam/scan_matcher.hpp"
 
 namespace botlab {
@@ -46,21 +48,12 @@ namespace botlab {
 enum class SlamMode { kMappingOnly, kLocalizationOnly, kFullSlam };
 const char* slam_mode_name(SlamMode mode);
 
-// Full SLAM loop closure: where the edge between consecutive pose-graph nodes comes from.
-//  - kFilterDelta: the filter's own estimates (it localizes on the global map, so when it snaps onto old
-//    walls the snap goes into the edge and the loop edges agree with it);
-//  - kLocalMatch: a scan match of the node scan against a rolling local map of the last nodes
-//    (SlamParams::slam_loop_local_map_nodes) from the odometry guess, independent of the global map, so
-//    that a snap is left to the loop edges (odometry when the match fails).
-enum class SlamLoopEdges { kFilterDelta, kLocalMatch };
-const char* slam_loop_edges_name(SlamLoopEdges e);
+// Full SLAM's front end: the particle filter on the map being built (botlab's), or graph SLAM's scan
+// matching against a rolling local map with its own pose graph and loop closer (slam/scan_match_slam.hpp),
+// which holds where odometry is poor and the steps between scans are large.
+enum class SlamFrontEnd { kFilter, kScanMatch };
+const char* slam_front_end_name(SlamFrontEnd f);
 
-// Full SLAM's local scan match (loop edges 'match'): ScanMatchParams' defaults with a +-10 degree window.
-inline ScanMatchParams full_slam_local_match_defaults() {
-  ScanMatchParams p;
-  p.window_theta_rad = 0.1745;
-  return p;
-}
 // Full SLAM's loop closer: LoopCloserParams' defaults (graph SLAM's) with smaller submaps, a narrower search,
 // loop edges from the nearest node, and sliding matches rejected.
 inline LoopCloserParams full_slam_loop_defaults() {
@@ -110,7 +103,7 @@ struct SlamParams {
   // The moving laser scan interpolates each beam's pose at a constant rate between the scan's start and
   // end poses; with this on, the heading at each beam's time is taken from the pose stream (odometry, or
   // the pose input of mapping-only) instead, so a turn rate that changes within a scan does not skew it
-  // (full SLAM in the maze: heading errors of 0.01-0.03 rad after each turn in place without it).
+  // (full SLAM would bake that skew into the map after every turn in place).
   bool deskew_turn_rate_changes = true;
   // ODOMETRY that jumps further between two messages than the robot can move (a driver restart that
   // zeroes it, a reset) is taken as a reset of its frame, not as motion: the step becomes no motion and
@@ -123,6 +116,8 @@ struct SlamParams {
 
   // Localization and full SLAM: the particle filter and where it starts.
   ParticleFilterParams pf;
+  SlamFrontEnd front_end = SlamFrontEnd::kFilter;
+  GraphSlamParams graph;     // full SLAM with the scan-matching front end
   Pose2D initial_pose;       // full SLAM and localization (unless global_init)
   bool global_init = false;  // localization: particles over the map's free space (--global)
   // Localization-only: the fixed map (its geometry replaces map_geometry).
@@ -133,17 +128,11 @@ struct SlamParams {
   double slam_map_min_trans_m = 0.02;
   double slam_map_min_rot_rad = 0.02;
   int particles_every_n_scans = 1;  // publish SLAM_PARTICLES after every n-th scan (0: never)
-  // Full SLAM: scan-to-map refinement of the estimate (slam/scan_matcher.hpp: correlative search, then
-  // Gauss-Newton) before the scan is mapped; the refined pose replaces the best particle's. Off by
-  // default: on the 5 Hz simulator logs (5 cm between scans) the filter alone is better (RMSE 1.4 vs
-  // 4.2 cm on obstacle, 0.45 vs 1.4 cm on drive_square) and twice as fast; on the Intel log (0.55 m and
-  // 0.3 rad between scans, noisy odometry) it pays: trajectory RMSE 3.1 m instead of 21 m (--refine).
-  bool slam_refine = false;
   // Full SLAM: a beam whose end point, at the predicted pose, falls in unmapped space (an unknown cell
   // with no occupied neighbour) is scored as a no-return. The likelihood field counts unknown space as
   // far from walls, so such beams (new territory ahead) reward any pose that swings them onto walls
-  // already mapped; a few of them outweigh the small misfit of all the others, and in the maze that
-  // pull turned the map by ~0.002 rad per scan while driving into new corridors.
+  // already mapped; a few of them outweigh the small misfit of all the others, and that pull turns the
+  // map a little with every scan while driving into new corridors.
   bool slam_ignore_unmapped_beams = true;
   // Full SLAM: the estimate (what is published and mapped) is the most likely pose of the scan on the map,
   // found by a pattern search on the filter's sensor model from the filter's estimate: steps of
@@ -158,49 +147,30 @@ struct SlamParams {
   int slam_ml_max_moves = 8;
   double slam_ml_max_shift_m = 0.1;
   double slam_ml_max_shift_rad = 0.1;
-  ScanMatchParams slam_match;
-  double slam_match_min_score = 0.3;   // below: the match is not trusted, the filter's estimate is kept
-  int slam_match_beam_stride = 1;
-  int slam_match_min_points = 20;
 
   // Full SLAM loop closure (slam/loop_closer.hpp, the back end graph SLAM uses too): a pose-graph node
   // per mapped scan that moved slam_node_min_* by odometry since the last node, at the filter's
-  // estimate; consecutive edges per slam_loop_edges; loop closures against old submaps. After each
+  // estimate; consecutive edges from the filter's estimates (when it snaps onto old walls the snap goes into
+  // the edge and the loop edges agree with it); loop closures against old submaps. After each
   // optimisation the map is rebuilt from the stored mapped scans at their optimised poses and the
   // particles are moved by the correction of the newest node. The final optimised trajectory is
-  // optimized_trajectory(). Off by default: it does not beat the filter alone yet. explore_bench maze
-  // seeds 1-5, correlation 0.65/0.32/0.40/0.44/0.39 with it, 0.92/0.54/0.46/0.80/0.57 without. The loop
-  // edges (submap matches on a 5 cm grid) are less accurate than the filter: on a replayed maze run their
-  // headings were 1-3 degrees off the truth where the filter's relative poses were within 0.5, and the
-  // optimisation bends the chain of filter steps to them (RMSE 6.2 cm live, 25.9 cm optimised). Shipped
-  // logs within the targets either way (obstacle optimised 2.35 vs live 2.74 cm; drive_square 0.57 vs
-  // 0.43 cm); the real Mbot log: no closure with 20-node submaps (the loop is 52 nodes).
+  // optimized_trajectory(). Off by default: the loop closer's validation keeps look-alike places out of the
+  // graph, but the loop edges (submap matches on a 5 cm grid) are still less accurate than the filter's
+  // relative poses, and on a long building log the optimisation bends the chain of filter steps to them.
   bool slam_loop_closure = false;
-  // kFilterDelta measured better everywhere (explore_bench maze seeds 1-5: kLocalMatch's scan-match chain
-  // slides along the corridors and the first optimisations moved the robot by 0.7-3.3 m, collisions;
-  // real Mbot log, optimised trajectory 9.1-9.6 cm vs 6.6-7.1 cm; obstacle log 5.4 vs 3.6 cm).
-  SlamLoopEdges slam_loop_edges = SlamLoopEdges::kFilterDelta;
   double slam_node_min_distance_m = 0.2;
   double slam_node_min_angle_rad = 0.0873;  // 5 degrees
   int slam_loop_beam_stride = 2;             // matching points: every n-th beam
-  int slam_loop_local_map_nodes = 30;        // kLocalMatch: nodes in the rolling local map
-  MatchGridParams slam_loop_local_grid;
-  ScanMatchParams slam_loop_local_match = full_slam_local_match_defaults();
-  double slam_loop_local_min_score = 0.3;    // below: the odometry step is the edge
   double slam_loop_match_sigma_xy_m = 0.02, slam_loop_match_sigma_theta_rad = 0.01;
-  double slam_loop_odom_sigma_xy_m = 0.1, slam_loop_odom_sigma_theta_rad = 0.05;
-  // kFilterDelta: an edge's standard deviations grow to its disagreement with odometry (the filter's step
-  // minus odometry's step), so that a snap onto old walls is a loose edge the loop closures can stretch
-  // (maze seeds 2, 3: correlation 0.318, 0.399 with it, 0.330, 0.259 without).
+  // An edge's standard deviations grow to its disagreement with odometry (the filter's step
+  // minus odometry's step), so that a snap onto old walls is a loose edge the loop closures can stretch.
   bool slam_loop_loosen_snaps = true;
   // False: the graph is optimised but the live filter and map are left alone (the optimised poses are
   // only in optimized_trajectory()), which separates the optimisation's accuracy from its feedback.
   bool slam_loop_live_correction = true;
-  // The filter drifts by at most ~0.3 m before it comes back (maze, Mbot log), so the loop search is
-  // narrower than graph SLAM's (+-1.2 m, 20 deg on Intel): +-0.5 m, +-10 deg, which keeps the maze's
-  // look-alike corridors one corridor apart out of the window; smaller submaps (the maze's corridors are
-  // short). Loop matches that slide (a corridor) are rejected (loop_min_slide_drop 0.1; maze seeds 2, 3:
-  // correlation 0.330, 0.259 with the check, 0.202, 0.066 without).
+  // The filter drifts less than graph SLAM's front end before it comes back, so the loop search is
+  // narrower than graph SLAM's, which keeps look-alike corridors one corridor apart out of the window;
+  // smaller submaps (short corridors). Loop matches that slide (a corridor) are rejected.
   LoopCloserParams slam_loop = full_slam_loop_defaults();
 };
 // The configuration file's keys (slam_main --print-config): mapping, filter, map publishing, full SLAM and
@@ -237,13 +207,13 @@ struct SlamStats {
   int64_t filter_updates = 0;       // scans the filter weighted (not skipped as stationary)
   int64_t scans_lost = 0;           // scans after which quality().lost was set
   int64_t scans_mapped = 0;         // full SLAM: scans added to the map
+  bool robot_moved = false;         // full SLAM: odometry left the first scan's pose by slam_map_min_*
   int64_t particles_published = 0;
-  int64_t matches_accepted = 0, matches_rejected = 0;  // full SLAM scan-to-map refinement
   int64_t ml_rejected = 0;          // full SLAM: most-likely-pose climbs that went too far (filter's kept)
   int64_t beams_unmapped = 0;       // full SLAM: beams scored as no-returns (end in unmapped space)
   // Full SLAM loop closure.
   int64_t graph_nodes = 0, loop_attempts = 0, loop_closures = 0, optimizations = 0;
-  int64_t local_matches_rejected = 0;  // kLocalMatch edges that fell back to odometry
+  int64_t local_matches_rejected = 0;  // scan-matching front end: local matches that fell back to odometry
   double max_correction_m = 0;         // largest move of the newest node by an optimisation
   int64_t resamples = 0, injected = 0;
   double sum_log_likelihood_per_beam = 0;  // over filter updates (mean = sum / filter_updates)
@@ -276,6 +246,10 @@ class SlamSystem {
 
   const OccupancyGrid& map() const { return map_; }
   const SlamStats& stats() const { return stats_; }
+  // Full SLAM on a log where the robot never moved: one scan mapped, nothing to localize against.
+  bool stationary() const {
+    return params_.mode == SlamMode::kFullSlam && stats_.scans_processed > 0 && !stats_.robot_moved;
+  }
   const SlamParams& params() const { return params_; }
   // Every pose used for a processed scan, stamped with the scan's END time (the time it is valid at;
   // SLAM_POSE carries the scan's utime). Empty in mapping-only.
@@ -283,7 +257,9 @@ class SlamSystem {
   // Full SLAM with loop closure: the same poses at the optimised graph (each relative to the node it
   // was attached to); empty otherwise.
   std::vector<TimedPose> optimized_trajectory() const;
-  bool loop_closure_ran() const { return params_.mode == SlamMode::kFullSlam && params_.slam_loop_closure; }
+  bool loop_closure_ran() const {
+    return params_.mode == SlamMode::kFullSlam && (params_.slam_loop_closure || scan_match_ != nullptr);
+  }
   const ParticleFilter& filter() const { return filter_; }
 
   // A copy of `scan` whose beam angles carry the pose stream's heading deviation, at each beam's time,
@@ -300,11 +276,13 @@ class SlamSystem {
   void map_scan(const LaserScan& scan, const Pose2D& start, const Pose2D& end, const Pose2D& odom_end);
   Pose2D most_likely_pose(const Pose2D& start);
   const LaserScan& gate_unmapped_beams(const LaserScan& scan, const Pose2D& odom_start, const Pose2D& odom_end);
-  Pose2D refine_on_map(const LaserScan& scan, const Pose2D& odom_start, const Pose2D& odom_end, const Pose2D& estimate);
   // Full SLAM loop closure: the node bookkeeping for a mapped scan (rays in its end-pose frame).
   void add_to_graph(const std::vector<ScanRay>& rays, const Pose2D& pose, const Pose2D& odom_end);
   // After an optimisation: move the filter by the newest node's correction, rebuild the map.
   void apply_optimization(const Pose2D& newest_before);
+  // Full SLAM, scan-matching front end: the scan's end pose; maps into map_.
+  Pose2D match_scan(const LaserScan& scan, const Pose2D& odom_start, const Pose2D& odom_end);
+  void count_mapping(const MappingStats& ms);
   void publish_particles(int64_t utime, int64_t event_utime);
   void publish_map(int64_t utime, int64_t event_utime);
   // SLAM_MAP's size budget (SlamParams::map_publish_cells_per_scan) allows a map now.
@@ -329,13 +307,8 @@ class SlamSystem {
   bool have_mapped_ = false;
   bool filter_has_map_ = false;    // full SLAM: the filter's sensor model has seen a map
   bool filter_map_stale_ = false;  // full SLAM: the map changed since the filter last saw it
-  bool weighted_once_ = false;     // full SLAM: the filter has weighted a scan
   bool moved_before_map_ = false;  // full SLAM: scans without returns came before the first map
-  ScanMatcher matcher_;
-  MatchGrid match_grid_;           // full SLAM: the map as a likelihood / distance field for matching
-  bool match_grid_stale_ = true;
   std::vector<ScanRay> rays_;
-  std::vector<Point2f> points_;
   std::deque<LaserScan> pending_;
   LaserScan gated_;                // full SLAM: the scan as scored (beams into unmapped space dropped)
   Pose2D last_odom_end_;
@@ -365,12 +338,12 @@ class SlamSystem {
   std::vector<int> traj_node_;        // per trajectory_ entry: its node (-1: before the first)
   std::vector<Pose2D> traj_from_node_;
   Pose2D last_node_odom_;             // odometry at the newest node
-  ScanMatcher local_matcher_;
-  MatchGrid local_map_;
-  std::vector<Point2f> local_points_, node_points_;
+  std::vector<Point2f> node_points_;
   std::vector<ScanRay> map_rays_;
   Pose2D pending_correction_;         // set by an optimisation during map_scan, applied in process_scan
   bool corrected_ = false;
+  Pose2D first_odom_end_;             // full SLAM: the odometry at the first scan's end
+  std::unique_ptr<ScanMatchSlam> scan_match_;  // full SLAM, front end kScanMatch
 };
 
 }  // namespace botlab

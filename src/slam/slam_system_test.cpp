@@ -1,7 +1,9 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <limits>
 
+#include "slam/slam_offline.hpp"
 #include "slam/slam_system.hpp"
 
 using namespace botlab;
@@ -290,4 +292,199 @@ TEST(SlamSystem, ScansWithoutReturnsFollowOdometry) {
   EXPECT_GT(odometry_moved, 1.0);
   EXPECT_NEAR(last.x - first->x, odometry_moved, 0.03) << "the pose froze";
   EXPECT_NEAR(last.y - first->y, 0.0, 0.03);
+}
+
+namespace {
+// A scan from (x, 0, 0) in a 4 m x 4 m square room centred on the origin, n beams over [t, t + span].
+lidar_t room_scan(int64_t t, int64_t span, double x, int n = 90) {
+  lidar_t m = scan_msg(t, span, n);
+  for (int i = 0; i < n; ++i) {
+    const double a = -m.thetas[i];  // the beam points along pose.theta - theta
+    const double dx = std::cos(a), dy = std::sin(a);
+    double r = 1e9;
+    if (dx > 1e-9) r = std::min(r, (2.0 - x) / dx);
+    if (dx < -1e-9) r = std::min(r, (-2.0 - x) / dx);
+    if (dy > 1e-9) r = std::min(r, 2.0 / dy);
+    if (dy < -1e-9) r = std::min(r, -2.0 / dy);
+    m.ranges[i] = static_cast<float>(r);
+  }
+  return m;
+}
+}  // namespace
+
+TEST(SlamSystem, ScanMatchFrontEndPublishesItsEstimatesAndTheOptimisedTrajectory) {
+  SlamParams p;
+  p.mode = SlamMode::kFullSlam;
+  p.front_end = SlamFrontEnd::kScanMatch;
+  p.pf.num_particles = 10;
+  Recorder rec;
+  int particles = 0;
+  SlamOutputs o = rec.outputs();
+  o.particles = [&](const particles_t&, int64_t) { ++particles; };
+  SlamSystem s(p, o);
+  EXPECT_TRUE(s.loop_closure_ran());
+  const int64_t t0 = 1'700'000'000'000'000;
+  auto odom = [&](int64_t t, double x) {
+    odometry_t m{};
+    m.utime = t;
+    m.x = static_cast<float>(x);
+    s.on_odometry(m, t);
+  };
+  const int scans = 30;
+  for (int k = 0; k < scans; ++k) {
+    const int64_t t = t0 + k * 200000;
+    // A step between scans, still during one; odometry reads 20% short.
+    for (int j = 0; j < 10; ++j) odom(t + j * 20000, 0.04 * k);
+    s.on_lidar(room_scan(t, 190000, 0.05 * k), t);
+  }
+  s.finish(t0 + scans * 200000);
+  EXPECT_EQ(particles, 0);
+  ASSERT_GE(rec.poses.size(), static_cast<std::size_t>(scans - 1));
+  EXPECT_EQ(rec.poses[3].first.utime, t0 + 3 * 200000);  // SLAM_POSE carries the scan's utime
+  const auto& traj = s.trajectory();
+  ASSERT_EQ(traj.size(), rec.poses.size());
+  EXPECT_EQ(traj[3].utime, t0 + 3 * 200000 + 190000);  // the trajectory is at the scans' end times
+  EXPECT_NEAR(traj.back().pose.x, 0.05 * (scans - 1), 0.05);  // as the walls say, not odometry (1.16 m)
+  const auto opt = s.optimized_trajectory();
+  ASSERT_EQ(opt.size(), traj.size());
+  EXPECT_EQ(opt[3].utime, traj[3].utime);
+  EXPECT_GT(s.stats().graph_nodes, 3);
+  EXPECT_GT(s.stats().scans_mapped, 0);
+  ASSERT_FALSE(rec.maps.empty());
+  // The east wall (x = 2) is in the published map.
+  const OccupancyGrid& map = s.map();
+  const CellIndex c = map.geometry().world_to_cell(2.02, 0.0);
+  int occupied = 0;
+  for (int dx = -2; dx <= 2; ++dx) occupied += map.value_or_unknown(c.x + dx, c.y) > 0;
+  EXPECT_GT(occupied, 0);
+}
+
+TEST(SlamSystem, AStationaryRobotIsSaidOnce) {
+  SlamParams p;
+  p.mode = SlamMode::kFullSlam;
+  p.pf.num_particles = 10;
+  Recorder rec;
+  SlamSystem s(p, rec.outputs());
+  const int64_t t0 = 1'700'000'000'000'000;
+  for (int k = 0; k < 10; ++k) {
+    const int64_t t = t0 + k * 200000;
+    for (int j = 0; j < 10; ++j) {
+      odometry_t m{};
+      m.utime = t + j * 20000;
+      m.x = 0.001f * static_cast<float>(j % 2);  // jitter, no motion
+      s.on_odometry(m, m.utime);
+    }
+    s.on_lidar(room_scan(t, 190000, 0.0), t);
+  }
+  EXPECT_TRUE(s.stationary());
+  EXPECT_EQ(s.stats().scans_mapped, 1);
+  s.finish(t0 + 2000000);
+  s.finish(t0 + 2000000);
+  int said = 0;
+  for (const auto& w : rec.warnings) said += w.find("never moved") != std::string::npos;
+  EXPECT_EQ(said, 1);
+
+  // A robot that drives is not stationary.
+  Recorder rec2;
+  SlamSystem moving(p, rec2.outputs());
+  for (int k = 0; k < 10; ++k) {
+    const int64_t t = t0 + k * 200000;
+    for (int j = 0; j < 10; ++j) {
+      odometry_t m{};
+      m.utime = t + j * 20000;
+      m.x = static_cast<float>(0.05 * k + 0.005 * j);
+      moving.on_odometry(m, m.utime);
+    }
+    moving.on_lidar(room_scan(t, 190000, 0.05 * k), t);
+  }
+  moving.finish(t0 + 2000000);
+  EXPECT_FALSE(moving.stationary());
+  for (const auto& w : rec2.warnings) EXPECT_EQ(w.find("never moved"), std::string::npos) << w;
+}
+
+TEST(SlamOffline, AWrongLidarChannelNamesTheLogsChannelsAndNoError) {
+  SlamRunOptions opt;
+  opt.channels.lidar = "NO_SUCH_LIDAR";
+  opt.progress = false;
+  SlamParams p;
+  p.mode = SlamMode::kFullSlam;
+  p.pf.num_particles = 10;
+  testing::internal::CaptureStderr();
+  const OfflineResult r = run_slam_offline(std::string(BOTLAB_DATA_DIR) + "/convex_10mx10m_5cm.log", opt, p);
+  const std::string err = testing::internal::GetCapturedStderr();
+  EXPECT_EQ(r.stats.scans_processed, 0);
+  EXPECT_NE(err.find("no scan was read on channel NO_SUCH_LIDAR"), std::string::npos) << err;
+  EXPECT_NE(err.find("LIDAR, "), std::string::npos) << err;      // the channels it has
+  EXPECT_NE(err.find("ODOMETRY"), std::string::npos) << err;
+  EXPECT_EQ(err.find("error vs"), std::string::npos) << err;     // no figure from no scan
+  EXPECT_TRUE(r.summary["error"].is_null());
+}
+
+TEST(SlamOffline, MaxScansStopsAfterThatManyScansProcessed) {
+  SlamRunOptions opt;
+  opt.progress = false;
+  opt.quiet = true;
+  opt.max_scans = 7;
+  SlamParams p;
+  p.mode = SlamMode::kFullSlam;
+  p.pf.num_particles = 10;
+  const OfflineResult r = run_slam_offline(std::string(BOTLAB_DATA_DIR) + "/obstacle_10mx10m_5cm.log", opt, p);
+  EXPECT_EQ(r.stats.scans_processed, 7);
+  EXPECT_EQ(r.stats.scans_received, 7);
+}
+
+namespace {
+// Mapping-only at the centre of the square room, turning in place at 1 rad/s with a half-turn scan (n beams
+// over [-pi/2, pi/2]) every 0.2 s. The pose stream comes in bursts (stamped on arrival): the turn of the last
+// 0.2 s in four poses stamped within 3 ms, and the scan arrives amid them (stamped between the second and
+// third, the heading between theirs). A swept scan (span_us > 0) measures each beam at its own time from
+// there; a scan stamped at once measures them all there. Returns the occupied cells more than 1.5 cells off
+// every wall.
+int misplaced_wall_cells(int64_t span_us) {
+  SlamParams p;
+  p.mode = SlamMode::kMappingOnly;
+  p.map_grows = false;  // cell edges on multiples of the cell size, the walls on some of them
+  SlamSystem s(p, SlamOutputs{});
+  const int64_t t0 = 1'700'000'000'000'000, period = 200000;
+  const double rate = 1.0;
+  auto heading = [&](int64_t t) { return rate * 1e-6 * static_cast<double>(std::max<int64_t>(0, t - t0)); };
+  const int n = 90;
+  for (int k = 0; k <= 12; ++k) {
+    const int64_t t = t0 + k * period;
+    for (int j = 3; j >= 0; --j)
+      s.on_pose(pose_msg(t - j * 1000, 0.0f, 0.0f, static_cast<float>(wrap_angle(heading(t - j * period / 4)))), t);
+    const int64_t scan_t = t - 1500, measured_t = t - 3 * period / 8;
+    lidar_t m = scan_msg(scan_t, span_us, n);
+    for (int i = 0; i < n; ++i) {
+      m.thetas[i] = static_cast<float>(-0.5 * kPi + kPi * i / (n - 1));
+      const double dir = heading(measured_t + (m.times[i] - scan_t)) - m.thetas[i];  // along pose.theta - theta
+      m.ranges[i] = static_cast<float>(2.0 / std::max(std::fabs(std::cos(dir)), std::fabs(std::sin(dir))));
+    }
+    s.on_lidar(m, t);
+  }
+  s.finish(t0 + 13 * period);
+  EXPECT_GE(s.stats().scans_mapped, 12);
+  const OccupancyGrid& map = s.map();
+  const GridGeometry& g = map.geometry();
+  int misplaced = 0, on_walls = 0;
+  for (int cy = 0; cy < g.height; ++cy)
+    for (int cx = 0; cx < g.width; ++cx) {
+      if (map.value_or_unknown(cx, cy) <= 0) continue;
+      const double x = g.origin_x + (cx + 0.5) * g.meters_per_cell, y = g.origin_y + (cy + 0.5) * g.meters_per_cell;
+      const bool off = std::fabs(std::max(std::fabs(x), std::fabs(y)) - 2.0) > 1.5 * g.meters_per_cell;
+      misplaced += off ? 1 : 0;
+      on_walls += off ? 0 : 1;
+    }
+  EXPECT_GT(on_walls, 40) << "the walls are mapped";
+  return misplaced;
+}
+}  // namespace
+
+TEST(SlamSystem, AShortSweepBetweenPoseBurstsMapsAsWellAsAScanStampedAtOnce) {
+  // A 13 ms sweep (a lidar sweeping half a turn, then pausing) is placed at its stamp and moved by the pose
+  // stream's mean motion, not by the jump of the rest of the pose burst that falls inside the sweep.
+  const int at_once = misplaced_wall_cells(0);
+  const int swept = misplaced_wall_cells(13300);
+  EXPECT_LE(swept, at_once) << "swept scans put " << swept << " wall cells off the walls, scans stamped at once "
+                                << at_once;
 }

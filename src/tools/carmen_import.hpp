@@ -26,9 +26,9 @@ enum class CarmenOdometrySource {
 struct CarmenImportOptions {
   ChannelNames channels;
   CarmenParseParams parse;
-  // A SICK's mirror turns at 75 Hz: beam times spread over 13.3 ms, starting at the line's timestamp
-  // (longer than ScanImportParams::min_time_span_s, so readers keep them).
-  double sweep_time_s = 0.0133;
+  // Beam times spread over this, starting at the line's timestamp. 0: the scan is stamped at once (CARMEN
+  // logs carry no beam times), and readers decide what that means (slam_main: a partial turn is instantaneous).
+  double sweep_time_s = 0.0;
   // FLASER ranges at or above this are no-returns (0); ROBOTLASER1 lines give their own maximum.
   double max_range_m = 80.0;
   CarmenOdometrySource odometry_source = CarmenOdometrySource::kLaserLines;

@@ -75,7 +75,7 @@ TEST(CarmenImporter, WritesScansPosesAndOdometrySkippingBadAndOutOfOrderLines) {
   EXPECT_EQ(r.truth[1].utime, 2000000);
   EXPECT_DOUBLE_EQ(r.truth[1].pose.x, 0.5);
   EXPECT_DOUBLE_EQ(r.odom[1].pose.x, 10.5);
-  EXPECT_NEAR(r.scans[0].times.back() - r.scans[0].times.front(), 13300, 1);
+  EXPECT_EQ(r.scans[0].times.back(), r.scans[0].times.front());  // stamped at once by default
 }
 
 TEST(CarmenImporter, OdomLinesAndSyntheticOdometry) {

@@ -1,4 +1,4 @@
-# Fuzz targets (issue 9). Each target is one source defining LLVMFuzzerTestOneInput.
+# Fuzz targets. Each target is one source defining LLVMFuzzerTestOneInput.
 # botlab_add_fuzz_target(NAME SOURCES ... LIBS ...) gives:
 #   - in every build: fuzz_replay_NAME, a CTest that runs each file of corpus/NAME/ and crashes/NAME/
 #     through the target (ordinary compiler; under ASan+UBSan in build-sanitize), so found crashes stay

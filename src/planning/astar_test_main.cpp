@@ -7,10 +7,12 @@
 //   astar_test --dir DIR                every case in DIR (e.g. ../shared/botlab/astar)
 //   astar_test --map FILE --poses FILE  one case
 //   --json FILE                         a per-pair report
-//   --robot-radius R --obstacle-cost W --obstacle-distance D --unknown-blocked[=false]
+//   --config FILE, --set KEY=VALUE      A*'s settings (astar.robot_radius_m, astar.obstacle_cost_weight, ...;
+//                                       --print-config lists them); the radius defaults to the Mbot's, as in
+//                                       motion_planner (planning/robot_radius.hpp)
 //   --check-optimal                     compare each path with a brute-force Dijkstra reference: a pair is
 //                                       then judged by the reference (path or none, same length when the
-//                                       obstacle cost is off), as the file's expectations hold for 0.1 m only
+//                                       obstacle cost is off), as the file's expectations hold for one radius only
 //   --strict                            a malformed poses line fails its map (default: reported, skipped)
 //   --skip-missing                      exit 77 (CTest's "skipped") when --dir does not exist
 //   --repeat N, --cpu-time              timing: N runs per pair; thread CPU time instead of wall time
@@ -32,6 +34,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "common/config_file.hpp"
 #include "planning/astar.hpp"
 #include "planning/astar_cases.hpp"
 #include "planning/dijkstra_reference.hpp"
@@ -266,21 +269,14 @@ nlohmann::json stats_json(const SummaryStats& s) {
 int main(int argc, char** argv) {
   CLI::App app{"A* test cases: correct path / no path, path safety, timing"};
   Options opt;
-  bool unknown_blocked = true;
+  ParamSchema schema;
+  schema.add_all("astar", astar_param_schema(&opt.astar));  // the keys of motion_planner's astar.*
+  ConfigFlags config;
+  config.add_to(app);
   app.add_option("--dir", opt.dir, "run every NAME.map + NAME_poses.txt in this directory (default: data/astar)");
   app.add_option("--map", opt.map, "one case: the map (with --poses)");
   app.add_option("--poses", opt.poses, "one case: the poses file (with --map)");
   app.add_option("--json", opt.json, "write a per-pair JSON report here");
-  app.add_option("--robot-radius", opt.astar.robot_radius_m, "robot radius (m)")
-      ->capture_default_str()->check(CLI::NonNegativeNumber);
-  app.add_option("--obstacle-cost", opt.astar.obstacle_cost_weight, "weight of the extra cost near obstacles (0 = off)")
-      ->capture_default_str()->check(CLI::NonNegativeNumber);
-  app.add_option("--obstacle-distance", opt.astar.obstacle_cost_distance_m, "obstacles nearer than this cost extra (m)")
-      ->capture_default_str()->check(CLI::NonNegativeNumber);
-  app.add_option("--obstacle-exponent", opt.astar.obstacle_cost_exponent, "shape of the extra cost")
-      ->capture_default_str()->check(CLI::PositiveNumber);
-  app.add_flag("--unknown-blocked,!--unknown-free", unknown_blocked,
-               "unknown cells are obstacles (default; --unknown-blocked=false or --unknown-free to plan through them)");
   app.add_option("--repeat", opt.repeat, "plan each pair this many times (timing)")->capture_default_str()
       ->check(CLI::PositiveNumber);
   app.add_flag("--check-optimal", opt.check_optimal, "compare every path length with a Dijkstra reference");
@@ -289,7 +285,7 @@ int main(int argc, char** argv) {
   app.add_flag("--cpu-time", opt.cpu_clock, "time queries by thread CPU time instead of wall time (busy machines)");
   app.add_flag("-q,--quiet", opt.quiet, "print only the per-map verdicts and the summary");
   CLI11_PARSE(app, argc, argv);
-  opt.astar.unknown_is_blocked = unknown_blocked;
+  if (const auto status = config.exit_status(schema, "astar_test")) return *status;
 
   std::vector<AStarCaseFiles> cases;
   if (!opt.map.empty() || !opt.poses.empty()) {

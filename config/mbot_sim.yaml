@@ -1,0 +1,31 @@
+# mbot_sim --config FILE: every key with its value; a key left out keeps its default
+drive:
+  max_v: 0.5  # forward speed limit, m/s (number)
+  max_w: 3  # turn rate limit, rad/s (number)
+  max_accel: 1  # acceleration limit, m/s^2 (number)
+  max_ang_accel: 8  # angular acceleration limit, rad/s^2 (number)
+  robot_radius_m: 0.1  # the disc checked against walls, m (number)
+lidar:
+  scan_rate_hz: 5  # revolutions per second (number)
+  beams_per_rev: 300  # beams per revolution (whole number)
+  max_range_m: 12  # farther walls give no return, m (number)
+  min_range_m: 0.15  # shorter ranges are inside the robot: no return, m (number)
+  range_sigma_m: 0.01  # range noise at 0 m, m (number)
+  range_sigma_per_m: 0.005  # range noise growth per metre of range (number)
+  dropout_probability: 0.02  # chance that a beam returns nothing (number)
+  theta_offset_rad: 0  # clockwise angle of beam 0, rad (number)
+odometry:
+  ticks_per_rev: 1560  # encoder ticks per wheel revolution (number)
+  wheel_radius_m: 0.042  # wheel radius the firmware assumes, m (number)
+  wheelbase_m: 0.15  # wheelbase the firmware assumes, m (number)
+  true_left_radius_m: 0.04204  # the real left wheel's radius (systematic error), m (number)
+  true_right_radius_m: 0.04196  # the real right wheel's radius (systematic error), m (number)
+  true_wheelbase_m: 0.1515  # the real wheelbase (systematic error), m (number)
+  slip_sigma: 0.004  # random wheel slip: stationary std. dev. of the factor (number)
+  slip_time_constant_s: 0.5  # correlation time of the slip, s (number)
+physics_step_us: 2000  # physics and collision step, us (whole number)
+odometry_rate_hz: 50  # ODOMETRY and MBOT_ENCODERS rate, Hz (number)
+true_pose_rate_hz: 100  # TRUE_POSE rate, Hz (number)
+timesync_rate_hz: 2  # MBOT_TIMESYNC rate, Hz (number)
+live:
+  command_timeout_s: 0.5  # live: stop the robot when no motor command came for this many simulated seconds (0: never) (number)
