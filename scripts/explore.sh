@@ -53,21 +53,35 @@ cleanup() {
   pids=()
 }
 trap 'cleanup; exit 1' INT TERM
+wait_ready() {  # FILE PATTERN PID NAME: until the program says it has subscribed (at most 20 s)
+  for _ in $(seq 1 200); do
+    grep -q "$2" "$1" 2>/dev/null && return 0
+    kill -0 "$3" 2>/dev/null || break
+    sleep 0.1
+  done
+  echo "explore.sh: $4 did not start (see $1)" >&2; cleanup; exit 2
+}
 
 "$sim" --world "$world" --write-map "$out/truth.map" --duration 0.001 --lcm-url "$url" >/dev/null 2>&1 || true
 [ -f "$out/truth.map" ] || { echo "explore.sh: mbot_sim could not write the truth map of $world" >&2; exit 2; }
 
 /usr/bin/lcm-logger -f --lcm-url="$url" "$out/run.log" >"$out/logger.txt" 2>&1 & pids+=($!)
+wait_ready "$out/logger.txt" "Opening log file" $! lcm-logger
 if [ $truth_poses = 1 ]; then
   echo "explore.sh: slam_main --mapping-only on TRUE_POSE (perfect localization)"
   "$slam" --mapping-only --pose-channel TRUE_POSE --lcm-url "$url" >"$out/slam.txt" 2>&1 & pids+=($!)
 else
   "$slam" --lcm-url "$url" --seed "$seed" >"$out/slam.txt" 2>&1 & pids+=($!)
 fi
+slam_pid=$!
 "$planner" --explore --exit-when-done --lcm-url "$url" >"$out/planner.txt" 2>&1 & planner_pid=$!; pids+=($planner_pid)
 # The simulator stamps each scan at its END and SLAM_POSE carries the scan's utime: no pose time offset.
 "$controller" --lcm-url "$url" --pose-time-offset 0 --verbose >"$out/controller.txt" 2>&1 & pids+=($!)
-sleep 1   # let the subscribers join before the first scan
+controller_pid=$!
+# The simulator starts only once every subscriber has said it listens, so no scan goes unheard.
+wait_ready "$out/slam.txt" "Ctrl-C to stop" $slam_pid slam_main
+wait_ready "$out/planner.txt" "Ctrl-C to stop" $planner_pid motion_planner
+wait_ready "$out/controller.txt" "motion_controller: .* on " $controller_pid motion_controller
 "$sim" --world "$world" --speed "$speed" --seed "$seed" --lcm-url "$url" >"$out/sim.txt" 2>&1 & sim_pid=$!; pids+=($sim_pid)
 echo "explore.sh: $world on $url at ${speed}x; logs in $out"
 

@@ -29,6 +29,8 @@ void expect_targets(const ExploreResult& r, double min_correlation) {
   EXPECT_GE(r.correlation, min_correlation);
   EXPECT_EQ(r.collisions, 0);
   EXPECT_LE(r.final_distance_m, 0.05);
+  // The final pose error is one of the scans the maximum is taken over.
+  EXPECT_LE(r.final_pose_error_m, r.max_pose_error_m);
 }
 
 TEST(ExploreBench, ConvexFullSlamMeetsTheTargets) {

@@ -10,13 +10,8 @@ using namespace botlab;
 
 namespace {
 
-GridGeometry geometry(int w, int h) {
-  GridGeometry g;
-  g.meters_per_cell = 1.0;
-  g.width = w;
-  g.height = h;
-  return g;
-}
+// A grid of w x h one-metre cells at the origin.
+GridGeometry geometry(int w, int h) { return {.meters_per_cell = 1.0, .width = w, .height = h}; }
 
 // Rows drawn top (highest y) first; '#' marks a member cell.
 std::vector<uint8_t> cells_from_rows(const std::vector<std::string>& rows, GridGeometry* g) {

@@ -9,13 +9,8 @@
 using namespace botlab;
 
 namespace {
-GridGeometry geometry(int w, int h) {
-  GridGeometry g;
-  g.meters_per_cell = 1.0;
-  g.width = w;
-  g.height = h;
-  return g;
-}
+// A grid of w x h one-metre cells at the origin.
+GridGeometry geometry(int w, int h) { return {.meters_per_cell = 1.0, .width = w, .height = h}; }
 }  // namespace
 
 TEST(NearestCell, NearestAcceptedCellWithRowMajorTies) {

@@ -75,6 +75,10 @@ void ExploreLoop::on_slam_pose(const pose_xyt_t& msg) {
   if (it != true_at_scan_.end()) {
     true_traj_.push_back({tp.utime, it->second});
     r_.max_pose_error_m = std::max(r_.max_pose_error_m, distance(it->second, tp.pose));
+    // The final error is the last scan's, scored as the maximum is (the robot may move after it).
+    r_.final_true = it->second;
+    r_.final_slam = tp.pose;
+    scored_a_scan_ = true;
     true_at_scan_.erase(true_at_scan_.begin(), std::next(it));
   }
   // The controller takes the pose with the time it holds for (the scan's end: pose_time_offset_s = 0).
@@ -160,11 +164,10 @@ ExploreResult ExploreLoop::run() {
   for (std::size_t i = 0; i < reach.size(); ++i)
     if (!reach[i] && observable.cells()[i] < 0) observable.cells()[i] = 0;
   r_.correlation_reachable = map_correlation(slam_->map(), observable);
-  r_.final_true = sim_.true_pose();
-  r_.final_slam = pose_;
+  if (!scored_a_scan_) r_.final_true = sim_.true_pose(), r_.final_slam = pose_;
   r_.final_distance_m = std::hypot(r_.final_true.x, r_.final_true.y);
-  r_.final_slam_distance_m = std::hypot(pose_.x, pose_.y);
-  r_.final_pose_error_m = distance(pose_, r_.final_true);
+  r_.final_slam_distance_m = std::hypot(r_.final_slam.x, r_.final_slam.y);
+  r_.final_pose_error_m = distance(r_.final_slam, r_.final_true);
   r_.collisions = sim_.collision_count();
   r_.distance_driven_m = sim_.distance_driven();
   if (taps_.slam_map) taps_.slam_map(grid_to_msg(slam_->map(), sim_.utime()));

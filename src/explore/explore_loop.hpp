@@ -125,6 +125,7 @@ class ExploreLoop {
   int64_t first_status_utime_ = -1, finish_utime_ = -1, last_map_tap_utime_ = 0;
   std::vector<TimedPose> slam_traj_, true_traj_;
   std::map<int64_t, Pose2D> true_at_scan_;  // true pose at each scan end, by the scan utime
+  bool scored_a_scan_ = false;              // a SLAM pose met its scan's true pose
   ExploreResult r_;
 };
 

@@ -39,6 +39,8 @@ int main(int argc, char** argv) {
   app.add_option("--reconnect-max", opt.reconnect_max_s, "longest wait between attempts to reopen the port, s")
       ->capture_default_str()->check(CLI::PositiveNumber);
   app.add_flag("--verbose,-v", opt.verbose, "say more (device info on every reconnection)");
+  bool quiet = false;
+  app.add_flag("--quiet,-q", quiet, "say nothing while it runs; the exit line only when the driver fails");
   CLI11_PARSE(app, argc, argv);
   opt.mode = mode == "scan" ? ScanMode::kScan : mode == "express" ? ScanMode::kExpress : ScanMode::kAuto;
 
@@ -49,12 +51,14 @@ int main(int argc, char** argv) {
   }
   std::signal(SIGINT, on_driver_signal);
   std::signal(SIGTERM, on_driver_signal);
-  auto log = [](const std::string& line) {
+  auto log = [quiet](const std::string& line) {
+    if (quiet) return;
     std::fprintf(stderr, "rplidar_driver: %s\n", line.c_str());
     std::fflush(stderr);
   };
   DriverStats stats;
   const DriverExit r = run_driver(opt, g_stop, [&](const lidar_t& m) { lcm.publish(channel, &m); }, log, &stats);
+  if (quiet && r == DriverExit::kStopped) return static_cast<int>(r);
   std::fprintf(stderr,
                "rplidar_driver: %s: %lld revolutions published on %s, %lld dropped, %lld sync errors, "
                "%lld reconnections\n",

@@ -42,7 +42,7 @@ class RouteParser {
         char* end = nullptr;
         const double d = std::strtod(w.c_str(), &end);
         if (end == w.c_str() || *end != '\0' || !std::isfinite(d))
-          fail(no, "'" + l.keyword + "': '" + w + "' is not a number");
+          fail(no, quote_excerpt(l.keyword) + ": " + quote_excerpt(w) + " is not a number");
         l.v.push_back(d);
       }
       const auto b = line.find_first_not_of(" \t"), e = line.find_last_not_of(" \t\r");
@@ -133,8 +133,8 @@ class RouteParser {
       s.kind = RouteStep::Kind::kWait;
       s.seconds = l.v[0];
     } else {
-      fail(l.no, "unknown command '" + l.keyword +
-                     "' (expected speed, turn_rate, goto, turn, drive, wait, repeat or end)");
+      fail(l.no, "unknown command " + quote_excerpt(l.keyword) +
+                     " (expected speed, turn_rate, goto, turn, drive, wait, repeat or end)");
     }
     out->push_back(s);
   }

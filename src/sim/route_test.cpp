@@ -41,6 +41,11 @@ TEST(Route, ErrorsNameFileAndLine) {
   EXPECT_EQ(error_of("goto 1 1\nend\n"), "r.route:2: 'end' without a 'repeat'");
   EXPECT_EQ(error_of("speed 3\n"), "r.route:1: 'speed' must be in (0, 0.5] m/s");
   EXPECT_EQ(error_of("goto 1 x\n"), "r.route:1: 'goto': 'x' is not a number");
+  // A binary or huge token is quoted as an excerpt, never copied raw to the terminal.
+  EXPECT_EQ(error_of("f\x01y 1\n"),
+            "r.route:1: unknown command 'f\\x01y' (expected speed, turn_rate, goto, turn, drive, wait, repeat or end)");
+  EXPECT_EQ(error_of("goto 1 " + std::string(100, 'z') + "\n"),
+            "r.route:1: 'goto': '" + std::string(24, 'z') + "'... is not a number");
   EXPECT_EQ(error_of("# empty\n"), "r.route: the route has no goto, turn, drive or wait command");
   EXPECT_THROW(load_route("/nonexistent.route"), RouteError);
 }

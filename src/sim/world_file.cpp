@@ -169,7 +169,7 @@ class Parser {
       char* end = nullptr;
       const double d = std::strtod(w.c_str(), &end);
       if (end == w.c_str() || *end != '\0' || !std::isfinite(d))
-        fail("'" + keyword + "': '" + w + "' is not a number");
+        fail(quote_excerpt(keyword) + ": " + quote_excerpt(w) + " is not a number");
       v.push_back(d);
     }
     return v;
@@ -238,7 +238,7 @@ class Parser {
       touched(raster_->fill_polygon(points(kw, v, 3)));
     } else {
       --shapes_;
-      fail("unknown statement '" + kw + "' (expected grid, thickness, wall, walls, loop, box or polygon)");
+      fail("unknown statement " + quote_excerpt(kw) + " (expected grid, thickness, wall, walls, loop, box or polygon)");
     }
   }
 

@@ -159,6 +159,11 @@ TEST(WorldFile, ErrorsNameFileAndLine) {
   EXPECT_EQ(error_of("wall 0 0 1 1\nfrobnicate 1 2\n"),
             "test.world:2: unknown statement 'frobnicate' (expected grid, thickness, wall, walls, loop, box or polygon)");
   EXPECT_EQ(error_of("# c\nwall 0 0 one 1\n"), "test.world:2: 'wall': 'one' is not a number");
+  // A binary or huge token is quoted as an excerpt, never copied raw to the terminal.
+  EXPECT_EQ(error_of("wall 0 0 1 \xff\n"), "test.world:1: 'wall': '\\xff' is not a number");
+  EXPECT_EQ(error_of(std::string(100, 'w') + " 1\n"),
+            "test.world:1: unknown statement '" + std::string(24, 'w') +
+                "'... (expected grid, thickness, wall, walls, loop, box or polygon)");
   EXPECT_EQ(error_of("wall 0 0 1\n"), "test.world:1: 'wall' takes 4 to 5 numbers, got 3");
   EXPECT_EQ(error_of("walls 0 0 1\n"), "test.world:1: 'walls' takes x y pairs, got an odd count (3)");
   EXPECT_EQ(error_of("polygon 0 0 1 1\n"), "test.world:1: 'polygon' needs at least 3 points, got 2");

@@ -1,9 +1,10 @@
 #pragma once
 // THE distance field: for every cell, the Euclidean distance in metres from its centre to the centre of
 // the nearest occupied cell (log-odds above a threshold), by an exact distance transform (OpenCV's
-// DIST_MASK_PRECISE); with DistanceFieldParams::inside, inside the obstacles to the nearest free cell.
-// The likelihood-field sensor model (Probabilistic Robotics 6.4) and the planner's
-// obstacle distance grid both read it. Compute it only when the map changes.
+// DIST_MASK_PRECISE); with DistanceFieldParams::inside, inside the obstacles to the nearest free cell;
+// with DistanceFieldParams::nearest, also which obstacle is the nearest to each cell. The likelihood-field
+// sensor model (Probabilistic Robotics 6.4), the planner's obstacle distance grid and the scan matcher's
+// surface elements all read it. Compute it only when the map changes.
 #include <vector>
 
 #include "slam/occupancy_grid.hpp"
@@ -18,12 +19,19 @@ struct DistanceFieldParams {
   // the centre of the nearest NON-obstacle cell; 0 for the other cells (the likelihood-field sensor model
   // scores beam end points behind a wall's surface by how deep they are).
   bool inside = false;
+  // Also label every cell with its nearest obstacle cell (outside mode only): nearest by the distance
+  // from the cell's centre to the obstacle's site, the obstacle cell's centre or, when sites are given,
+  // a point of the obstacle's own (the mean of its scan points: the scan matcher's surfels).
+  bool nearest = false;
 };
 
 class DistanceField {
  public:
   DistanceField() = default;
-  DistanceField(const OccupancyGrid& grid, const DistanceFieldParams& params = {});
+  // site_xy (with DistanceFieldParams::nearest): for every cell, the world x and y of its site (read for
+  // the obstacles); without it the sites are the cell centres.
+  DistanceField(const OccupancyGrid& grid, const DistanceFieldParams& params = {},
+                const std::vector<float>* site_xy = nullptr);
 
   const GridGeometry& geometry() const { return geometry_; }
   float operator()(int x, int y) const { return dist_[geometry_.index(x, y)]; }
@@ -33,10 +41,14 @@ class DistanceField {
   const std::vector<float>& values() const { return dist_; }
   // True when the grid had no obstacle at all (every distance is then max_distance).
   bool empty_of_obstacles() const { return no_obstacles_; }
+  // With DistanceFieldParams::nearest: the index of cell i's nearest obstacle cell, -1 when that one's
+  // site is beyond max_distance (or there is no obstacle, or nearest was not asked for).
+  int nearest_obstacle(std::size_t i) const { return nearest_.empty() ? -1 : nearest_[i]; }
 
  private:
   GridGeometry geometry_;
   std::vector<float> dist_;
+  std::vector<int> nearest_;
   float max_distance_ = 1e9f;
   bool no_obstacles_ = true;
 };

@@ -69,3 +69,61 @@ TEST(DistanceField, UnknownAndClamping) {
   EXPECT_TRUE(none.empty_of_obstacles());
   EXPECT_FLOAT_EQ(none(1, 1), 2.5f);
 }
+
+TEST(DistanceField, NearestNamesTheClosestObstacleCellWithinMaxDistance) {
+  OccupancyGrid g(GridGeometry{0, 0, 0.1, 12, 5});
+  g(1, 2) = 100;
+  g(10, 2) = 100;
+  const auto& geo = g.geometry();
+  EXPECT_EQ(DistanceField(g).nearest_obstacle(geo.index(3, 2)), -1);  // not asked for
+  const DistanceField d(g, {.max_distance_m = 0.35f, .nearest = true});
+  const int left = static_cast<int>(geo.index(1, 2)), right = static_cast<int>(geo.index(10, 2));
+  EXPECT_EQ(d.nearest_obstacle(geo.index(1, 2)), left);  // an obstacle is its own nearest
+  EXPECT_EQ(d.nearest_obstacle(geo.index(3, 3)), left);
+  EXPECT_EQ(d.nearest_obstacle(geo.index(8, 0)), right);
+  EXPECT_EQ(d.nearest_obstacle(geo.index(6, 2)), -1);  // 0.5 m and 0.4 m away: beyond max_distance
+}
+
+// Sites off the cell centres decide: two obstacle cells side by side, the left one's site in its top right
+// corner and the right one's at its bottom, so a cell above the right one is nearer to the left site.
+TEST(DistanceField, NearestFollowsTheSitesWhenGiven) {
+  OccupancyGrid g(GridGeometry{0, 0, 0.1, 9, 9});
+  g(3, 4) = 100;
+  g(4, 4) = 100;
+  const auto& geo = g.geometry();
+  std::vector<float> sites(2 * geo.num_cells(), 0.0f);
+  sites[2 * geo.index(3, 4)] = 0.399f, sites[2 * geo.index(3, 4) + 1] = 0.499f;
+  sites[2 * geo.index(4, 4)] = 0.45f, sites[2 * geo.index(4, 4) + 1] = 0.401f;
+  const DistanceField by_centre(g, {.nearest = true});
+  const DistanceField by_site(g, {.nearest = true}, &sites);
+  const int left = static_cast<int>(geo.index(3, 4)), right = static_cast<int>(geo.index(4, 4));
+  EXPECT_EQ(by_centre.nearest_obstacle(geo.index(4, 8)), right);
+  EXPECT_EQ(by_site.nearest_obstacle(geo.index(4, 8)), left);  // 0.355 m against 0.449 m
+  EXPECT_EQ(by_site.nearest_obstacle(geo.index(8, 4)), right);
+  EXPECT_FLOAT_EQ(by_site(4, 8), by_centre(4, 8));  // the distances stay those of the cell centres
+}
+
+TEST(DistanceField, NearestObstacleLiesAtTheCellsDistanceOnRandomGrids) {
+  std::mt19937 rng(11);
+  int cells = 0, exact = 0;
+  for (int trial = 0; trial < 5; ++trial) {
+    OccupancyGrid g(GridGeometry{0, 0, 0.1, 37, 29});
+    std::bernoulli_distribution occ(0.03);
+    for (auto& c : g.cells()) c = occ(rng) ? 50 : -20;
+    const DistanceField d(g, {.nearest = true});
+    const auto& geo = g.geometry();
+    for (int y = 0; y < geo.height; ++y) {
+      for (int x = 0; x < geo.width; ++x) {
+        const int k = d.nearest_obstacle(geo.index(x, y));
+        ASSERT_GE(k, 0);
+        ASSERT_GT(g.at_index(k), 0);
+        const double dk = 0.1 * std::hypot(x - k % geo.width, y - k / geo.width);
+        // Vector propagation is exact but for rare cells, and then off by a fraction of a cell.
+        EXPECT_LE(dk, d(x, y) + 0.05) << "cell " << x << "," << y;
+        ++cells;
+        exact += std::fabs(dk - d(x, y)) < 1e-5;
+      }
+    }
+  }
+  EXPECT_GE(exact, 0.99 * cells);
+}

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 
 #include <Eigen/Dense>
 
@@ -61,17 +60,8 @@ MatchGrid MatchGrid::from_grid(const OccupancyGrid& grid, const MatchGridParams&
 }
 
 void MatchGrid::build(const OccupancyGrid& occ, const std::vector<double>& sums, const MatchGridParams& params) {
-  DistanceFieldParams dp;
-  dp.max_distance_m = params.max_distance_m;
-  const DistanceField df(occ, dp);
   geo_ = occ.geometry();
   max_distance_ = params.max_distance_m;
-  const std::vector<float>& dist = df.values();
-  like_.resize(dist.size());
-  const float inv = 1.0f / (2.0f * params.sigma_m * params.sigma_m);
-  inv_two_sigma2_ = inv;
-  for (std::size_t i = 0; i < dist.size(); ++i) like_[i] = std::exp(-dist[i] * dist[i] * inv);
-
   // Surfels: the mean of each obstacle cell's points; the normal from the points of its 3 x 3 cells.
   const int w = geo_.width, h = geo_.height;
   const double res = geo_.meters_per_cell;
@@ -118,45 +108,23 @@ void MatchGrid::build(const OccupancyGrid& occ, const std::vector<double>& sums,
       surfels_.push_back(sf);
     }
   }
-  // Nearest obstacle cell per cell: two raster passes propagating the neighbours' nearest surfels
-  // (Danielsson's vector propagation), by the distance from the cell centre to the surfel's mean.
-  if (surfels_.empty()) return;
-  auto d2 = [&](int cell_x, int cell_y, int k) {
-    const double dx = geo_.cell_center_x(cell_x) - surfels_[k].mx, dy = geo_.cell_center_y(cell_y) - surfels_[k].my;
-    return dx * dx + dy * dy;
-  };
-  auto relax = [&](int x, int y, const int (*nb)[2], int count) {
-    int& best = nearest_[geo_.index(x, y)];
-    double bd = best >= 0 ? d2(x, y, best) : std::numeric_limits<double>::infinity();
-    for (int q = 0; q < count; ++q) {
-      const int xx = x + nb[q][0], yy = y + nb[q][1];
-      if (!geo_.contains(xx, yy)) continue;
-      const int k = nearest_[geo_.index(xx, yy)];
-      if (k < 0 || k == best) continue;
-      const double d = d2(x, y, k);
-      if (d < bd) bd = d, best = k;
-    }
-  };
-  // Down the rows: from the row below and the left, then from the right; up the rows: mirrored.
-  static const int up_row[4][2] = {{-1, 0}, {-1, -1}, {0, -1}, {1, -1}};
-  static const int down_row[4][2] = {{1, 0}, {1, 1}, {0, 1}, {-1, 1}};
-  static const int from_right[1][2] = {{1, 0}};
-  static const int from_left[1][2] = {{-1, 0}};
-  for (int y = 0; y < h; ++y) {
-    for (int x = 0; x < w; ++x) relax(x, y, up_row, 4);
-    for (int x = w - 1; x >= 0; --x) relax(x, y, from_right, 1);
+  // Each cell's nearest surfel: the distance field's nearest obstacle, with the surfel means as the sites.
+  std::vector<float> site_xy(2 * geo_.num_cells(), 0.0f);
+  for (std::size_t i = 0; i < nearest_.size(); ++i) {
+    if (nearest_[i] < 0) continue;
+    site_xy[2 * i] = surfels_[nearest_[i]].mx, site_xy[2 * i + 1] = surfels_[nearest_[i]].my;
   }
-  for (int y = h - 1; y >= 0; --y) {
-    for (int x = w - 1; x >= 0; --x) relax(x, y, down_row, 4);
-    for (int x = 0; x < w; ++x) relax(x, y, from_left, 1);
+  const DistanceField df(occ, {.max_distance_m = params.max_distance_m, .nearest = true}, &site_xy);
+  const std::vector<float>& dist = df.values();
+  like_.resize(dist.size());
+  inv_two_sigma2_ = 1.0f / (2.0f * params.sigma_m * params.sigma_m);
+  for (std::size_t i = 0; i < dist.size(); ++i) like_[i] = std::exp(-dist[i] * dist[i] * inv_two_sigma2_);
+  const std::vector<int> surfel_of_cell = std::move(nearest_);
+  nearest_.assign(geo_.num_cells(), -1);
+  for (std::size_t i = 0; i < nearest_.size(); ++i) {
+    const int cell = df.nearest_obstacle(i);
+    if (cell >= 0) nearest_[i] = surfel_of_cell[cell];
   }
-  // Beyond max_distance a cell has no obstacle (as the distance field).
-  const double max2 = static_cast<double>(max_distance_) * max_distance_;
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      int& k = nearest_[geo_.index(x, y)];
-      if (k >= 0 && d2(x, y, k) > max2) k = -1;
-    }
 }
 
 const MatchGrid::Surfel* MatchGrid::nearest_surfel(double wx, double wy) const {
