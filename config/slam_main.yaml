@@ -12,6 +12,8 @@ filter:
     alpha2: 0.04  # rotation noise from translation, rad^2 per m^2 (number)
     alpha3: 0.01  # translation noise from translation, m^2 per m^2 (number)
     alpha4: 0.001  # translation noise from rotation, m^2 per rad^2 (number)
+    wide_fraction: 0.5  # localization: share of the samples moved by the noise widened by wide_sigma_scale (heavy tails; 0: none; full SLAM: 0) (number)
+    wide_sigma_scale: 6  # the wide samples' standard deviations, times the alphas' ones (number)
   sensor:
     z_hit: 0.9  # weight of the hit Gaussian (PR 6.4) (number)
     z_rand: 0.08  # weight of random readings (number)
@@ -21,6 +23,14 @@ filter:
     beam_stride: 1  # score every n-th beam (whole number)
   log_likelihood_scale: 0.2  # temper the scan log-likelihood by this factor (number)
   resample_ess_fraction: 0.5  # resample when the effective sample size falls below this share of the particles (number)
+  kld:
+    enabled: true  # localization: adapt the particle count to the cloud's spread by KLD sampling (slam_main: full SLAM and an explicit --num-particles keep a fixed count) (true/false)
+    min_particles: 500  # KLD sampling: fewest particles (whole number)
+    max_particles: 5000  # KLD sampling: most particles (time per scan grows with it) (whole number)
+    epsilon: 0.01  # KLD sampling: bound on the KL divergence of the particles' histogram (number)
+    z: 2.326  # KLD sampling: upper standard-normal quantile of 1 - delta (2.326: delta = 0.01) (number)
+    bin_xy_m: 0.5  # KLD sampling: histogram bin size in x and y, m (number)
+    bin_theta_rad: 0.1745  # KLD sampling: histogram bin size in heading, rad (number)
 scan:
   max_range_m: 50  # longer lidar ranges are no returns, m (number)
 map:

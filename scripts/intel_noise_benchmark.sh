@@ -1,15 +1,15 @@
 #!/usr/bin/env bash
-# The corrected Intel Research Lab log (../shared/datasets/intel-corrected.log.gz, CARMEN; issues 4 and 5)
-# imported with carmen2lcm --odometry-noise at two noise levels x three seeds, scored against its corrected
+# The corrected Intel Research Lab log (../shared/datasets/intel-corrected.log.gz, CARMEN)
+# imported with carmen2lcm --odometry-noise at three noise levels x three seeds, scored against its corrected
 # poses (TRUE_POSE) with slam_eval (absolute trajectory error after aligning the start), each result
-# next to the same log's odometry error:
-#  (1) graph SLAM (slam_main --set slam.front_end=scan_match: scan matching + pose graph + loop closing),
-#      default settings otherwise;
-#      target: RMSE at least 5x smaller than odometry's;
-#  (2) Monte Carlo localization (slam_main --localization-only) in the map built from the corrected
-#      poses (slam_main --mapping-only --pose-channel TRUE_POSE); target: mean position error <= 10 cm;
-#  (3) with INTEL_PF_SLAM=1 also the particle-filter full SLAM of slam_main (slam.front_end=filter), for comparison.
+# next to the same log's odometry error. Every run uses slam_main's defaults:
+#  (1) full SLAM (the particle-filter front end); target: RMSE at least 5x smaller than odometry's;
+#  (2) Monte Carlo localization (slam_main --localization-only, from the known start pose) in the map built
+#      from the corrected poses (slam_main --mapping-only --pose-channel TRUE_POSE); target: mean position
+#      error <= 10 cm;
+#  (3) full SLAM with the scan-matching front end (slam.front_end=scan_match), for comparison.
 # Usage: scripts/intel_noise_benchmark.sh [BUILD_DIR (default build)] [WORK_DIR (default out/intel_noise)]
+#        INTEL_PARTS="2" runs only the parts listed (default "1 2 3").
 set -euo pipefail
 ROOT="$(cd "$(dirname "$0")/.." && pwd)"
 BUILD="$(cd "${1:-$ROOT/build}" && pwd)"
@@ -26,6 +26,8 @@ for t in "$SLAM" "$EVAL" "$C2L" "$L2T"; do
   [[ -x "$t" ]] || { echo "intel_noise_benchmark: $t is not built" >&2; exit 1; }
 done
 mkdir -p "$WORK"
+PARTS=" ${INTEL_PARTS:-1 2 3} "
+part() { [[ "$PARTS" == *" $1 "* ]]; }
 
 # Noise levels: carmen2lcm --odometry-noise A1,A2,A3,A4 (PR table 5.6) plus its default drift (1% scale,
 # 0.005 rad/m heading bias). The Intel moves 0.55 m / 0.31 rad between scans, so even "low" gives
@@ -37,20 +39,8 @@ mkdir -p "$WORK"
 LEVELS=(low:0.01,0.01,0.01,0.01 real:0.0025,0.0049,0.0273,0.0027 high:0.05,0.05,0.05,0.05)
 SEEDS=(1 2 3)
 
-# Localization settings for this log (slam_main's defaults are tuned for the Mbot's 5 cm / 5 Hz steps):
-#  - 10 cm cells and a 10 cm hit spread: the corrected poses are good to a few cm, not to 5 cm cells;
-#  - action noise alpha1..4 = 0.2: the synthetic odometry's error comes from the true motion's
-#    rot1/trans/rot2, which at the Intel's turns in place (2 cm, 30 deg) is up to 1.7 m and 60 deg in one
-#    step, while the filter sees the noisy reading; alphas at the generating values let the cloud miss
-#    such steps; 0.2 covers them;
-#  - 3000 particles: the wider cloud needs more particles to keep the estimate within the 10 cm target.
-LOC=(--map-width 80 --map-height 80 --map-resolution 0.1 --set filter.sensor.sigma_hit_m=0.1
-     --set filter.action.alpha1=0.2 --set filter.action.alpha2=0.2 --set filter.action.alpha3=0.2
-     --set filter.action.alpha4=0.2 --num-particles 3000 --set particles_every_n_scans=0 --no-progress -q)
-# Particle-filter SLAM settings (section 3 only), as the earlier benchmark ran it.
-PF=(--map-width 80 --map-height 80 --map-resolution 0.1 --set filter.sensor.sigma_hit_m=0.1
-    --set filter.action.alpha1=0.05 --set filter.action.alpha2=0.05 --set filter.action.alpha3=0.05
-    --set filter.action.alpha4=0.05 --set particles_every_n_scans=0 --no-progress -q)
+# Outputs kept small: no particle or periodic map messages in the output logs.
+QUIET=(--set map.every_n_scans=0 --set particles_every_n_scans=0 --no-progress -q)
 
 # score LABEL DIR LOG TARGET [SLAM_EVAL FLAGS]: one table row from slam_eval --json; TARGET is "ratio" or "mean10".
 score() {
@@ -75,19 +65,19 @@ for LEVEL in "${LEVELS[@]}"; do
   done
 done
 
-echo "== (1) slam_main scan_match on the corrected Intel log with synthetic odometry noise, vs the corrected poses"
-echo "   (start aligned; target: RMSE at least 5x smaller than odometry's)"
+if part 1; then
+echo "== (1) slam_main (defaults: the particle-filter front end) on the corrected Intel log with synthetic odometry"
+echo "   noise, vs the corrected poses (start aligned; target: RMSE at least 5x smaller than odometry's)"
 for LEVEL in "${LEVELS[@]}"; do
   for SEED in "${SEEDS[@]}"; do
     N="${LEVEL%%:*}_$SEED"
-    # Scored on the final optimised trajectory (what graph SLAM reports).
-    "$SLAM" --log "$WORK/$N.log" --out "$WORK/${N}_graph" --set slam.front_end=scan_match \
-      --set map.every_n_scans=0 --set particles_every_n_scans=0 --no-progress -q
-    score "$N (${LEVEL#*:})" "$WORK/${N}_graph" "$WORK/$N.log" ratio \
-      --trajectory "$WORK/${N}_graph/trajectory_optimized.tum"
+    "$SLAM" --log "$WORK/$N.log" --out "$WORK/${N}_pf" "${QUIET[@]}"
+    score "$N (${LEVEL#*:})" "$WORK/${N}_pf" "$WORK/$N.log" ratio
   done
 done
+fi
 
+if part 2; then
 echo "== (2) localization in the map built from the corrected poses (target: mean <= 10 cm)"
 "$SLAM" --mapping-only --pose-channel TRUE_POSE --log "$WORK/clean.log" --out "$WORK/truth_map" \
   --map-width 80 --map-height 80 --map-resolution 0.1 --no-progress -q
@@ -98,18 +88,22 @@ for LEVEL in "${LEVELS[@]}"; do
     N="${LEVEL%%:*}_$SEED"
     # shellcheck disable=SC2086
     "$SLAM" --localization-only "$WORK/truth_map/map.map" --initial-pose $START --log "$WORK/$N.log" \
-      --out "$WORK/${N}_loc" "${LOC[@]}"
+      --out "$WORK/${N}_loc" "${QUIET[@]}"
     score "$N (${LEVEL#*:})" "$WORK/${N}_loc" "$WORK/$N.log" mean10
   done
 done
 
-if [[ "${INTEL_PF_SLAM:-0}" == 1 ]]; then
-  echo "== (3) particle-filter full SLAM (slam_main, slam.front_end=filter), for comparison (target as in 1)"
+fi
+
+if part 3; then
+  echo "== (3) full SLAM with the scan-matching front end (slam.front_end=scan_match), for comparison (target as in 1)"
   for LEVEL in "${LEVELS[@]}"; do
     for SEED in "${SEEDS[@]}"; do
       N="${LEVEL%%:*}_$SEED"
-      "$SLAM" --log "$WORK/$N.log" --out "$WORK/${N}_pf" "${PF[@]}"
-      score "$N (${LEVEL#*:})" "$WORK/${N}_pf" "$WORK/$N.log" ratio
+      # Scored on the final optimised trajectory (what graph SLAM reports).
+      "$SLAM" --log "$WORK/$N.log" --out "$WORK/${N}_graph" --set slam.front_end=scan_match "${QUIET[@]}"
+      score "$N (${LEVEL#*:})" "$WORK/${N}_graph" "$WORK/$N.log" ratio \
+        --trajectory "$WORK/${N}_graph/trajectory_optimized.tum"
     done
   done
 fi

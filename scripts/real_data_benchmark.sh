@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Localization and full SLAM on real data (issues 4 and 5), printed as tables:
+# Localization and full SLAM on real data, printed as tables:
 #  (a) the real Mbot log ../shared/botlab/logs/sweep_drive_square_10mx10m_5cm.log (its own ODOMETRY):
 #      localization on the course map maps/drive_square_10mx10m_5cm.map and full SLAM from scratch,
 #      default settings, against the motion-capture TRUE_POSE: as logged (start aligned, the plain
@@ -94,8 +94,8 @@ if [[ -f "$MLOG" && -f "$MMAP" ]]; then
   REAL=(--config "$ROOT/config/slam_main_mbot.yaml")
   "$SLAM" --log "$MLOG" --out "$WORK/mbot_slam" --no-progress -q "${REAL[@]}"
   "$EVAL" "$WORK/mbot_loc" --log "$MLOG" --truth-time-offset auto --truth-restamp --truth-follow-drift | grep '^#'
-  row_a "localization on the course map (default seed; issue 4 target: mean <= 5 cm)" "$WORK/mbot_loc"
-  row_a "full SLAM from scratch, config/slam_main_mbot.yaml (default seed; issue 5 target: RMSE <= 5 cm)" "$WORK/mbot_slam"
+  row_a "localization on the course map (default seed; target: mean <= 5 cm)" "$WORK/mbot_loc"
+  row_a "full SLAM from scratch, config/slam_main_mbot.yaml (default seed; target: RMSE <= 5 cm)" "$WORK/mbot_slam"
   # The baseline on the same run: the SLAM the robot itself ran when the log was recorded (its SLAM_POSE).
   mkdir -p "$WORK/mbot_recorded"
   "$L2T" "$MLOG" "$WORK/mbot_recorded/trajectory.tum" --channel SLAM_POSE
@@ -118,7 +118,7 @@ fi
 ILOG="$SHARED/datasets/intel-corrected.log.gz"
 if [[ -f "$ILOG" ]]; then
   echo "== (b) Intel Research Lab (corrected log, synthetic odometry noise) vs the corrected poses"
-  # graph SLAM (6 runs) and localization on the corrected poses' map (6 runs): scripts/intel_noise_benchmark.sh
+  # full SLAM, localization on the corrected poses' map and scan-matching SLAM (9 runs each): scripts/intel_noise_benchmark.sh
   BOTLAB_SHARED_DIR="$SHARED" "$ROOT/scripts/intel_noise_benchmark.sh" "$BUILD" "$WORK/intel_noise"
 else
   echo "== (b) skipped: no $ILOG"

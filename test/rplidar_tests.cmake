@@ -15,9 +15,11 @@ botlab_add_test(rplidar_localization_test SOURCES rplidar_localization_test.cpp 
 add_dependencies(rplidar_localization_test rplidar_driver slam_main)
 
 # Latency from a revolution's last byte to its lidar_t on LCM (a benchmark, not a test).
-add_executable(rplidar_latency_benchmark rplidar_latency_benchmark.cpp)
-target_link_libraries(rplidar_latency_benchmark PRIVATE rplidar_emulator botlab_lcm CLI11::CLI11)
-target_include_directories(rplidar_latency_benchmark PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_definitions(rplidar_latency_benchmark PRIVATE
-  BOTLAB_DATA_DIR="${BOTLAB_DATA_DIR}" BOTLAB_SHARED_DIR="${BOTLAB_SHARED_DIR}" BOTLAB_BINARY_DIR="${CMAKE_BINARY_DIR}")
-add_dependencies(rplidar_latency_benchmark rplidar_driver)
+if(NOT BOTLAB_SANITIZE)  # benchmarks measure speed: not in the sanitizer build
+  add_executable(rplidar_latency_benchmark rplidar_latency_benchmark.cpp)
+  target_link_libraries(rplidar_latency_benchmark PRIVATE rplidar_emulator botlab_lcm CLI11::CLI11)
+  target_include_directories(rplidar_latency_benchmark PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(rplidar_latency_benchmark PRIVATE
+    BOTLAB_DATA_DIR="${BOTLAB_DATA_DIR}" BOTLAB_SHARED_DIR="${BOTLAB_SHARED_DIR}" BOTLAB_BINARY_DIR="${CMAKE_BINARY_DIR}")
+  add_dependencies(rplidar_latency_benchmark rplidar_driver)
+endif()

@@ -66,6 +66,7 @@ TEST(SlamLocalizationOffline, OutputsAndDeterminism) {
   fs::remove_all(dir);
   SlamParams p = localization_params(map);
   p.pf.num_particles = 300;
+  p.pf.kld.enabled = false;  // a fixed count, checked below
   const OfflineResult r = run(log, dir, p);
   for (const char* f : {"map.map", "map.png", "slam.log", "summary.json", "trajectory.tum", "truth.tum"})
     EXPECT_TRUE(fs::exists(dir + "/" + f)) << f;

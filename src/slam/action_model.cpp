@@ -9,7 +9,13 @@ ParamSchema action_model_param_schema(ActionModelParams* p) {
   s.add("alpha1", &p->alpha1, "rotation noise from rotation (PR table 5.6), rad^2 per rad^2", non_negative())
       .add("alpha2", &p->alpha2, "rotation noise from translation, rad^2 per m^2", non_negative())
       .add("alpha3", &p->alpha3, "translation noise from translation, m^2 per m^2", non_negative())
-      .add("alpha4", &p->alpha4, "translation noise from rotation, m^2 per rad^2", non_negative());
+      .add("alpha4", &p->alpha4, "translation noise from rotation, m^2 per rad^2", non_negative())
+      .add("wide_fraction", &p->wide_fraction,
+           "localization: share of the samples moved by the noise widened by wide_sigma_scale (heavy tails; 0: "
+           "none; full SLAM: 0)",
+           between(0.0, 1.0))
+      .add("wide_sigma_scale", &p->wide_sigma_scale, "the wide samples' standard deviations, times the alphas' ones",
+           between(1.0, 1e3));
   return s;
 }
 
@@ -53,9 +59,14 @@ bool ActionModel::set_motion(const Pose2D& odom_prev, const Pose2D& odom_cur) {
 Pose2D ActionModel::sample(const Pose2D& pose, std::mt19937& rng) const {
   if (!motion_.moved) return pose;
   std::normal_distribution<double> unit(0.0, 1.0);
-  const double rot1 = motion_.rot1 + sigma_rot1_ * unit(rng);
-  const double trans = motion_.trans + sigma_trans_ * unit(rng);
-  const double rot2 = motion_.rot2 + sigma_rot2_ * unit(rng);
+  double scale = 1.0;
+  if (params_.wide_fraction > 0.0) {
+    std::uniform_real_distribution<double> share(0.0, 1.0);
+    if (share(rng) < params_.wide_fraction) scale = params_.wide_sigma_scale;
+  }
+  const double rot1 = motion_.rot1 + scale * sigma_rot1_ * unit(rng);
+  const double trans = motion_.trans + scale * sigma_trans_ * unit(rng);
+  const double rot2 = motion_.rot2 + scale * sigma_rot2_ * unit(rng);
   const double heading = pose.theta + rot1;
   return {pose.x + trans * std::cos(heading), pose.y + trans * std::sin(heading),
           wrap_angle(heading + rot2)};

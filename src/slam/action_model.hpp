@@ -27,6 +27,15 @@ struct ActionModelParams {
   double alpha2 = 0.04;   // rad^2 per m^2: rotation noise from translation
   double alpha3 = 0.01;   // m^2 per m^2: translation noise from translation
   double alpha4 = 0.001;  // m^2 per rad^2: translation noise from rotation
+  // Odometry that misreads a step by far more than the noise above (wheel slip; a noisier odometer, or
+  // scans far apart, as on a building log's long steps): this share of the samples moves by the
+  // noise above with its standard deviations times wide_sigma_scale, a mixture with heavy tails. A
+  // prediction that misses the truth cannot be recovered by any particle count; widening every sample
+  // instead costs accuracy where the odometry is good, while here the scan picks the narrow samples on
+  // small steps and the wide ones where the odometry misread. The wider cloud is paid for by KLD
+  // sampling's larger count on large steps (ParticleFilterParams::kld). 0: the book's single Gaussian.
+  double wide_fraction = 0.5;
+  double wide_sigma_scale = 6.0;
   // Below both thresholds the robot has not moved: no prediction, no spread.
   double min_trans_m = 0.001;
   double min_rot_rad = 0.002;

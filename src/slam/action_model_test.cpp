@@ -33,6 +33,7 @@ TEST(ActionModel, DecomposesMotionAsInTable56) {
 TEST(ActionModel, SampleMeanAndSpreadMatchTheClosedForm) {
   ActionModelParams p;
   p.alpha1 = 0.05, p.alpha2 = 0.1, p.alpha3 = 0.02, p.alpha4 = 0.01;
+  p.wide_fraction = 0.0;  // the book's single Gaussian
   ActionModel model(p);
   const Pose2D prev{0.5, -0.2, 0.3}, cur{0.8, 0.0, 0.9};
   ASSERT_TRUE(model.set_motion(prev, cur));
@@ -99,7 +100,7 @@ TEST(ActionModel, DrivingBackwardsIsANegativeTranslation) {
   EXPECT_LT(std::fabs(model.motion().rot1), 0.1);
   EXPECT_LT(std::fabs(model.motion().rot2), 0.1);
   // The spread stays that of a 10 cm move (a rot1 of ~pi would have blown up alpha1 * rot1^2).
-  EXPECT_LT(model.sigma_rot1(), 0.05);
+  EXPECT_LT(model.sigma_rot1(), 1.5 * std::sqrt(model.params().alpha2) * 0.1);
   std::mt19937 rng(3);
   double mx = 0, my = 0, mt = 0;
   const int n = 5000;
@@ -113,7 +114,10 @@ TEST(ActionModel, DrivingBackwardsIsANegativeTranslation) {
 }
 
 TEST(ActionModel, TurnInPlaceSpreadsHeadingNotPosition) {
-  ActionModel model;
+  ActionModelParams p;
+  p.alpha4 = 0.001;  // little translation noise from rotation: a spread of position would show
+  p.wide_fraction = 0.0;  // the heading's spread as alpha1 gives it
+  ActionModel model(p);
   ASSERT_TRUE(model.set_motion({0, 0, 0}, {0, 0, 0.5}));
   EXPECT_NEAR(model.motion().rot1, 0.0, 1e-12);
   EXPECT_NEAR(model.motion().rot2, 0.5, 1e-12);
@@ -138,4 +142,32 @@ TEST(ActionModel, SameSeedSameSamples) {
     EXPECT_EQ(x.x, y.x);
     EXPECT_EQ(x.theta, y.theta);
   }
+}
+
+TEST(ActionModel, WideShareGivesHeavyTailsAroundTheSameMean) {
+  // A share f of the samples with the standard deviations times k: variance (1 - f + f k^2) sigma^2, and
+  // far more samples beyond 3 sigma than a Gaussian's 0.27%.
+  ActionModelParams p;
+  p.alpha1 = 0.0, p.alpha2 = 0.0, p.alpha4 = 0.0, p.alpha3 = 0.01;
+  p.wide_fraction = 0.2;
+  p.wide_sigma_scale = 4.0;
+  ActionModel model(p);
+  ASSERT_TRUE(model.set_motion({0, 0, 0}, {0.5, 0, 0}));
+  const double sigma = model.sigma_trans();
+  ASSERT_NEAR(sigma, 0.05, 1e-12);
+  std::mt19937 rng(17);
+  std::vector<double> t;
+  int beyond = 0;
+  const int n = 40000;
+  for (int i = 0; i < n; ++i) {
+    const double x = model.sample({}, rng).x;
+    t.push_back(x);
+    beyond += std::fabs(x - 0.5) > 3 * sigma ? 1 : 0;
+  }
+  const double want_sd = sigma * std::sqrt(1 - p.wide_fraction + p.wide_fraction * p.wide_sigma_scale * p.wide_sigma_scale);
+  EXPECT_NEAR(stats(t).mean, 0.5, 4 * want_sd / std::sqrt(double(n)));
+  EXPECT_NEAR(stats(t).sd / want_sd, 1.0, 0.02);
+  // Wide samples beyond 3 sigma = beyond 0.75 of their own sigma: 45% of them, 9% of all.
+  EXPECT_GT(beyond, n / 20);
+  EXPECT_LT(beyond, n / 7);
 }

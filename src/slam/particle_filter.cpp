@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
+#include <string>
 
 namespace botlab {
 
@@ -14,12 +16,36 @@ ParamSchema particle_filter_param_schema(ParticleFilterParams* p) {
         positive())
       .add("resample_ess_fraction", &p->resample_ess_fraction,
            "resample when the effective sample size falls below this share of the particles", between(0.0, 1.0));
+  KldSamplingParams& k = p->kld;
+  s.add("kld.enabled", &k.enabled,
+        "localization: adapt the particle count to the cloud's spread by KLD sampling (slam_main: full SLAM and an "
+        "explicit --num-particles keep a fixed count)")
+      .add("kld.min_particles", &k.min_particles, "KLD sampling: fewest particles", between(1, 1e7))
+      .add("kld.max_particles", &k.max_particles, "KLD sampling: most particles (time per scan grows with it)",
+           between(1, 1e7))
+      .add("kld.epsilon", &k.epsilon, "KLD sampling: bound on the KL divergence of the particles' histogram",
+           positive())
+      .add("kld.z", &k.z, "KLD sampling: upper standard-normal quantile of 1 - delta (2.326: delta = 0.01)",
+           positive())
+      .add("kld.bin_xy_m", &k.bin_xy_m, "KLD sampling: histogram bin size in x and y, m", positive())
+      .add("kld.bin_theta_rad", &k.bin_theta_rad, "KLD sampling: histogram bin size in heading, rad", positive());
   return s;
+}
+
+int kld_sample_bound(int bins, double epsilon, double z) {
+  if (bins <= 1) return 1;
+  const double k1 = bins - 1.0;
+  const double a = 2.0 / (9.0 * k1);
+  const double c = 1.0 - a + std::sqrt(a) * z;
+  const double n = k1 / (2.0 * epsilon) * c * c * c;
+  // Clamped before the conversion: a huge histogram asks for more than an int holds.
+  return static_cast<int>(std::ceil(std::min(n, static_cast<double>(std::numeric_limits<int>::max() / 2))));
 }
 
 void low_variance_resample(const std::vector<double>& weights, int count, double r, std::vector<int>* indices) {
   indices->clear();
   if (weights.empty() || count <= 0) return;
+  indices->reserve(static_cast<std::size_t>(count));
   // PR table 4.4: one random offset r, then a comb u = r + m / M walked along the cumulative weights.
   const int last = static_cast<int>(weights.size()) - 1;
   const double step = 1.0 / count;
@@ -33,7 +59,33 @@ void low_variance_resample(const std::vector<double>& weights, int count, double
 }
 
 ParticleFilter::ParticleFilter(const ParticleFilterParams& params)
-    : params_(params), action_(params.action), sensor_(params.sensor), rng_(params.seed) {}
+    : params_(params), action_(params.action), sensor_(params.sensor), rng_(params.seed) {
+  const KldSamplingParams& k = params_.kld;
+  if (k.enabled && (k.min_particles < 1 || k.max_particles < k.min_particles))
+    throw std::invalid_argument("KLD sampling needs 1 <= kld.min_particles <= kld.max_particles (got " +
+                                std::to_string(k.min_particles) + ", " + std::to_string(k.max_particles) + ")");
+  if (k.enabled && !(k.epsilon > 0 && k.z > 0 && k.bin_xy_m > 0 && k.bin_theta_rad > 0))
+    throw std::invalid_argument("KLD sampling needs positive kld.epsilon, kld.z and bin sizes");
+}
+
+int ParticleFilter::kld_particle_count() {
+  // Bins are keyed by their integer coordinates packed in 21 bits each, sorted and counted (in place:
+  // nothing is allocated once the scratch has grown to the particle count).
+  const KldSamplingParams& k = params_.kld;
+  constexpr int64_t kBias = int64_t{1} << 20, kMask = (int64_t{1} << 21) - 1;
+  bin_keys_.resize(particles_.size());
+  for (std::size_t i = 0; i < particles_.size(); ++i) {
+    const Pose2D& p = particles_[i].pose;
+    const int64_t bx = (static_cast<int64_t>(std::floor(p.x / k.bin_xy_m)) + kBias) & kMask;
+    const int64_t by = (static_cast<int64_t>(std::floor(p.y / k.bin_xy_m)) + kBias) & kMask;
+    const int64_t bt = (static_cast<int64_t>(std::floor((wrap_angle(p.theta) + kPi) / k.bin_theta_rad)) + kBias) & kMask;
+    bin_keys_[i] = static_cast<uint64_t>((bx << 42) | (by << 21) | bt);
+  }
+  std::sort(bin_keys_.begin(), bin_keys_.end());
+  const int bins = static_cast<int>(std::unique(bin_keys_.begin(), bin_keys_.end()) - bin_keys_.begin());
+  quality_.kld_bins = bins;
+  return std::clamp(kld_sample_bound(bins, k.epsilon, k.z), k.min_particles, k.max_particles);
+}
 
 void ParticleFilter::set_map(const OccupancyGrid& map) {
   sensor_.set_map(map);
@@ -211,9 +263,10 @@ void ParticleFilter::compute_estimate() {
 
 void ParticleFilter::resample_if_needed() {
   const std::size_t n = particles_.size();
-  const int target = std::max(1, params_.num_particles);
+  int target = std::max(1, params_.num_particles);
   quality_.resampled = false;
   quality_.injected = 0;
+  quality_.kld_bins = 0;
   if (n == 0 || !quality_.updated) return;
   double inject_share = 0.0;
   if (params_.inject && !free_cells_.empty()) {
@@ -221,12 +274,22 @@ void ParticleFilter::resample_if_needed() {
     if (quality_.lost) inject_share = std::max(inject_share, params_.lost_injection_fraction);
     inject_share = std::min(inject_share, params_.max_injection_fraction);
   }
-  const int injected = static_cast<int>(std::lround(inject_share * target));
   const bool low_ess = quality_.effective_sample_size < params_.resample_ess_fraction * static_cast<double>(n);
+  const KldSamplingParams& kld = params_.kld;
+  if (kld.enabled) {
+    // The count changes only at resamplings (a resampling each scan would cost the diversity that
+    // resampling only when the ESS drops keeps), or when it left the bounds (a global start).
+    const int count = static_cast<int>(n);
+    const bool out_of_bounds = count < kld.min_particles || count > kld.max_particles;
+    if (!low_ess && std::lround(inject_share * count) == 0 && !out_of_bounds) return;
+    target = kld_particle_count();
+  }
+  const int injected = static_cast<int>(std::lround(inject_share * target));
   if (!low_ess && injected == 0 && static_cast<int>(n) == target) return;
   std::uniform_real_distribution<double> offset(0.0, 1.0 / std::max(1, target - injected));
   low_variance_resample(weights_, target - injected, offset(rng_), &indices_);
   scratch_.clear();
+  scratch_.reserve(static_cast<std::size_t>(target));  // grows here, not inside the loops below
   std::normal_distribution<double> unit(0.0, 1.0);
   int unique = 0;
   for (std::size_t k = 0; k < indices_.size(); ++k) unique += (k == 0 || indices_[k] != indices_[k - 1]) ? 1 : 0;

@@ -14,7 +14,8 @@
 //   2. weight: log w += log_likelihood_scale * sum_k log p(z_k | x, m), beams from the moving laser scan;
 //      normalised by log-sum-exp;
 //   3. estimate: the weighted mean of the particles near the best one (headings averaged on the circle);
-//   4. resample (low variance) when ESS < resample_ess_fraction * N, with a small roughening jitter,
+//   4. resample (low variance) when ESS < resample_ess_fraction * N, to the count KLD sampling asks for
+//      (kld.enabled; else num_particles), with a small roughening jitter,
 //      and (inject = true) replace a share of the particles by random ones when the measurement fit
 //      dropped (w_fast / w_slow) or is poor; random particles are drawn as several candidates each,
 //      importance-resampled by the current scan (mixture MCL), so a lost robot recovers in a few scans.
@@ -37,11 +38,38 @@ struct Particle {
   double weight = 0.0; // normalised: the weights of all particles sum to 1
 };
 
+// KLD sampling (Fox 2003; Probabilistic Robotics 8.3.7, table 8.4): the particle count follows the spread of
+// the cloud. At each resampling the predicted particles (moved by this step's odometry, before weighting:
+// samples of the predictive belief, as table 8.4 bins them) are counted in bins of bin_xy_m x bin_xy_m x
+// bin_theta_rad; with k bins occupied the new count is the number of samples that keeps the KL divergence
+// between their histogram and the belief below epsilon with probability 1 - delta (z = the upper 1 - delta
+// quantile of the standard normal), within [min_particles, max_particles]. Large or noisy steps spread the
+// prediction over more bins and get more particles; a cloud that concentrated gets fewer.
+struct KldSamplingParams {
+  bool enabled = true;
+  // Bounds: min_particles keeps a tracking cloud dense enough for its accuracy on small steps; max_particles
+  // bounds the time per scan (linear in the count).
+  int min_particles = 500;
+  int max_particles = 5000;
+  double epsilon = 0.01;   // KL divergence bound (AMCL's kld_err)
+  double z = 2.326;        // upper quantile of N(0, 1) for delta = 0.01 (Fox 2003)
+  // Bins as AMCL's (0.5 m, 10 degrees): coarser than the tracking error, so the count measures the
+  // spread of the prediction, not the sensor's resolution.
+  double bin_xy_m = 0.5;
+  double bin_theta_rad = 0.1745;
+};
+
+// Fox 2003, eq. (8) (PR table 8.4): samples needed for k occupied bins,
+// (k - 1) / (2 epsilon) * (1 - 2 / (9 (k - 1)) + sqrt(2 / (9 (k - 1))) z)^3; 1 for k <= 1.
+int kld_sample_bound(int bins, double epsilon, double z);
+
 struct ParticleFilterParams {
+  // The count at initialize_at(), and at every step when kld.enabled is false.
   int num_particles = 1000;
   uint32_t seed = 1;
   ActionModelParams action;
   SensorModelParams sensor;
+  KldSamplingParams kld;
   // Beams of one scan are not independent (map errors are shared by neighbouring beams, PR 6.3.4):
   // the summed log-likelihood is tempered by this factor so that a 300-beam scan does not collapse the
   // cloud onto one particle. 1 = the book's plain product.
@@ -95,7 +123,7 @@ struct ParticleFilterParams {
   // scoring each, and only while the robot is lost.
   int injection_candidates_per_particle = 20;
 };
-// The filter's tuning by name ("action.*", "sensor.*"); particle count, seed and injection stay flags.
+// The filter's tuning by name ("action.*", "sensor.*", "kld.*"); particle count, seed and injection stay flags.
 ParamSchema particle_filter_param_schema(ParticleFilterParams* p);
 
 // What a user looks at to tell whether localization is working.
@@ -106,6 +134,7 @@ struct FilterQuality {
   int num_beams = 0;                       // beams with a return scored per particle
   bool resampled = false;
   int injected = 0;                        // random particles added at this scan's resampling
+  int kld_bins = 0;                        // KLD bins the predicted particles occupied (at a resampling)
   double w_slow = 0, w_fast = 0;           // augmented MCL fit averages (per-beam likelihood)
   bool lost = false;                       // best_log_likelihood_per_beam below the lost threshold
 };
@@ -117,6 +146,8 @@ void low_variance_resample(const std::vector<double>& weights, int count, double
 
 class ParticleFilter {
  public:
+  // Throws std::invalid_argument for KLD settings out of range (with kld.enabled): bounds not
+  // 1 <= min_particles <= max_particles, or a bound, quantile or bin size that is not positive.
   explicit ParticleFilter(const ParticleFilterParams& params = {});
 
   // The map: set_map recomputes the sensor model's table; update_map only what changed (SLAM).
@@ -157,6 +188,8 @@ class ParticleFilter {
   void normalize();
   void compute_estimate();
   void rebuild_free_cells(const OccupancyGrid& map);
+  // The KLD-sampling count for the current (predicted) particles.
+  int kld_particle_count();
   Pose2D random_free_pose();
   Pose2D random_local_pose();
 
@@ -173,6 +206,7 @@ class ParticleFilter {
   std::vector<Pose2D> candidates_;  // scratch: injection candidates
   std::vector<double> cand_w_;
   std::vector<int> cand_idx_;
+  std::vector<uint64_t> bin_keys_;  // scratch: KLD bins of the particles
   std::vector<std::size_t> free_cells_;
   GridGeometry free_geometry_;
   Pose2D odom_ref_;

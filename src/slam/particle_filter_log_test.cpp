@@ -83,12 +83,17 @@ TEST(ParticleFilter, LocalizesTheRealMbotLog) {
   EXPECT_LT(r.mean_pos, 0.15);
   EXPECT_GT(r.mean_quality, 1.4);
   // This log's utime stamps the END of each revolution: spreading the beams over the period before it
-  // fits the scans markedly better (a higher mean log p per beam).
+  // fits the scans markedly better (a higher mean log p per beam). Compared with the single-Gaussian
+  // motion noise: the default's wide samples let the cloud follow scans placed by either convention,
+  // which blurs the comparison of the conventions (not their accuracy, checked with the defaults).
   ScanImportParams ends;
   ends.start_offset_s = -1.0;
   const RealRun e = localize_log(log, map, {}, false, ends);
-  EXPECT_GT(e.mean_quality, r.mean_quality + 0.15);
   EXPECT_LT(e.mean_pos, 0.15);
+  ParticleFilterParams narrow;
+  narrow.action.wide_fraction = 0.0;
+  const RealRun rn = localize_log(log, map, narrow, false), en = localize_log(log, map, narrow, false, ends);
+  EXPECT_GT(en.mean_quality, rn.mean_quality + 0.15);
 }
 
 // The shipped simulator logs (data/, made by scripts/make_logs.sh), on their maps, default settings,

@@ -3,7 +3,9 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <random>
+#include <stdexcept>
 
 #include "slam/mcl_test_world.hpp"
 #include "slam/particle_filter.hpp"
@@ -128,7 +130,9 @@ TEST(ParticleFilter, GlobalInitializationFindsTheRobot) {
   ASSERT_TRUE(pf.initialize_global());
   EXPECT_EQ(static_cast<int>(pf.particles().size()), p.global_num_particles);
   const RunStats s = run(pf, 60, 0, 41);
-  EXPECT_EQ(static_cast<int>(pf.particles().size()), p.num_particles);
+  // KLD sampling brought the count from the global start down within its bounds.
+  EXPECT_LE(static_cast<int>(pf.particles().size()), p.kld.max_particles);
+  EXPECT_GE(static_cast<int>(pf.particles().size()), p.kld.min_particles);
   EXPECT_GE(s.first_good, 0);
   EXPECT_LE(s.first_good, 30);
 }
@@ -155,6 +159,7 @@ TEST(ParticleFilter, WithoutObstaclesTheCloudFollowsOdometry) {
   // SLAM's first scan: the map is still empty, so particles only move with odometry.
   ParticleFilterParams p;
   p.num_particles = 50;
+  p.action.wide_fraction = 0.0;  // as full SLAM runs it (SlamSystem): the unweighted cloud's estimate is one particle's
   p.init_sigma_xy_m = 0.0;
   p.init_sigma_theta_rad = 0.0;
   ParticleFilter pf(p);
@@ -195,4 +200,104 @@ TEST(ParticleFilter, TransformMovesTheWholeCloudRigidly) {
   // Its inverse brings it back.
   pf.transform_particles(inverse(t));
   EXPECT_NEAR(distance(pf.particles()[3].pose, before[3].pose), 0.0, 1e-9);
+}
+
+TEST(KldSampling, BoundMatchesFoxsFormula) {
+  // Fox 2003 eq. (8) by hand for epsilon = 0.01, z = 2.326 (delta = 0.01).
+  EXPECT_EQ(kld_sample_bound(0, 0.01, 2.326), 1);
+  EXPECT_EQ(kld_sample_bound(1, 0.01, 2.326), 1);
+  EXPECT_EQ(kld_sample_bound(2, 0.01, 2.326), 330);
+  EXPECT_EQ(kld_sample_bound(10, 0.01, 2.326), 1085);
+  EXPECT_EQ(kld_sample_bound(100, 0.01, 2.326), 6733);
+  // More bins or a tighter bound: more samples.
+  for (int k = 2; k < 200; ++k) EXPECT_GT(kld_sample_bound(k + 1, 0.01, 2.326), kld_sample_bound(k, 0.01, 2.326));
+  EXPECT_GT(kld_sample_bound(10, 0.005, 2.326), kld_sample_bound(10, 0.01, 2.326));
+}
+
+TEST(KldSampling, RefusesBoundsOutOfOrder) {
+  ParticleFilterParams p;
+  p.kld.min_particles = 600;
+  p.kld.max_particles = 500;
+  EXPECT_THROW(ParticleFilter{p}, std::invalid_argument);
+  p.kld.enabled = false;  // a fixed count ignores them
+  EXPECT_NO_THROW(ParticleFilter{p});
+}
+
+namespace {
+// Every update resamples (ESS threshold 1), so the count is KLD's.
+struct KldStep {
+  std::size_t count = 0;
+  int bins = 0;
+  Pose2D estimate;
+};
+KldStep kld_step(double sigma_xy_m, double sigma_theta_rad, uint32_t seed) {
+  // One scan of a cloud drawn around the truth with the given spread.
+  ParticleFilterParams p;
+  p.seed = seed;
+  p.resample_ess_fraction = 1.0;
+  p.init_sigma_xy_m = sigma_xy_m;
+  p.init_sigma_theta_rad = sigma_theta_rad;
+  ParticleFilter pf(p);
+  const auto boxes = room();
+  pf.set_map(room_map(boxes));
+  pf.initialize_at(truth_at(0.0));
+  std::mt19937 rng(seed);
+  // The first scan is weighted and resampled; the count comes from the bins of the initial cloud.
+  pf.update(simulate_scan(boxes, truth_at, 0.0, {}, rng), truth_at(0.0), truth_at(0.2));
+  EXPECT_TRUE(pf.quality().resampled);
+  return {pf.particles().size(), pf.quality().kld_bins, pf.estimate()};
+}
+}  // namespace
+
+TEST(KldSampling, CountGrowsWithTheSpreadAndStaysWithinTheBounds) {
+  const KldSamplingParams k;
+  const KldStep tight = kld_step(0.01, 0.01, 3), wide = kld_step(1.0, 0.5, 3);
+  std::printf("  tight cloud: %d bins, %zu particles; wide cloud: %d bins, %zu particles\n", tight.bins, tight.count,
+              wide.bins, wide.count);
+  EXPECT_GT(wide.bins, 4 * tight.bins);
+  EXPECT_GT(wide.count, 2 * tight.count);
+  // A cloud of a few cm fills a bin or a few (up to 8 at a corner of the histogram); the metre-wide one
+  // asks for more than the most and gets the most.
+  EXPECT_LE(static_cast<int>(tight.count), kld_sample_bound(8, k.epsilon, k.z));
+  EXPECT_EQ(static_cast<int>(wide.count), k.max_particles);
+  EXPECT_GE(static_cast<int>(tight.count), k.min_particles);
+}
+
+TEST(KldSampling, CountShrinksAsTheCloudConcentrates) {
+  // Started 1 m wide, the cloud converges on the robot and the count comes down to the fewest.
+  ParticleFilterParams p;
+  p.init_sigma_xy_m = 0.5;
+  p.init_sigma_theta_rad = 0.3;
+  ParticleFilter pf(p);
+  const auto boxes = room();
+  pf.set_map(room_map(boxes));
+  pf.initialize_at(truth_at(0.0));
+  std::mt19937 rng(7);
+  Odometry odo(8);
+  std::size_t first_resampled = 0, most = 0, least = std::numeric_limits<std::size_t>::max();
+  for (int k = 0; k < 60; ++k) {
+    const double t0 = 0.2 * k, t1 = t0 + 0.2;
+    pf.update(simulate_scan(boxes, truth_at, t0, {}, rng), odo.at(truth_at, t0), odo.at(truth_at, t1));
+    if (!pf.quality().resampled) continue;
+    const std::size_t n = pf.particles().size();
+    if (first_resampled == 0) first_resampled = n;
+    most = std::max(most, n), least = std::min(least, n);
+  }
+  std::printf("  first resampling %zu particles, then %zu..%zu, last %zu\n", first_resampled, least, most,
+              pf.particles().size());
+  EXPECT_GT(first_resampled, 2 * static_cast<std::size_t>(p.kld.min_particles));
+  // A converged cloud a few cm wide straddles at most a few bins (8 at a corner of the histogram).
+  EXPECT_LE(pf.particles().size(), static_cast<std::size_t>(kld_sample_bound(8, p.kld.epsilon, p.kld.z)));
+  EXPECT_LT(pf.particles().size(), first_resampled / 4);
+  EXPECT_LE(most, static_cast<std::size_t>(p.kld.max_particles));
+  EXPECT_GE(least, static_cast<std::size_t>(p.kld.min_particles));
+  EXPECT_LT(distance(pf.estimate(), truth_at(0.2 * 60)), 0.05);
+}
+
+TEST(KldSampling, SameSeedSameCountsAndEstimates) {
+  const KldStep a = kld_step(1.0, 0.5, 9), b = kld_step(1.0, 0.5, 9);
+  EXPECT_EQ(a.count, b.count);
+  EXPECT_EQ(a.bins, b.bins);
+  EXPECT_EQ(a.estimate.x, b.estimate.x);
+  EXPECT_EQ(a.estimate.theta, b.estimate.theta);
 }

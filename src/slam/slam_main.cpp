@@ -82,7 +82,8 @@ int main(int argc, char** argv) {
                  "relative to the odometry (real botlab logs: the end), else 0")->capture_default_str();
   const std::string mcl = "Localization and SLAM (particle filter)";
   auto* particles_opt = app.add_option("--num-particles", pf.num_particles,
-                                       "particles (default 1000 in localization, 300 in full SLAM)")
+                                       "a fixed particle count (default: localization starts with 1000 and adapts "
+                                       "the count by KLD sampling, filter.kld.*; full SLAM 300)")
                             ->check(CLI::PositiveNumber)->group(mcl);
   app.add_option("--seed", pf.seed, "random seed (same seed + input = same output)")->capture_default_str()->group(mcl);
   app.add_flag("--global", params.global_init, "localization: start with particles over the whole free space")
@@ -123,6 +124,8 @@ int main(int argc, char** argv) {
   // third of the time.
   constexpr int kFullSlamDefaultParticles = 300;
   if (params.mode == SlamMode::kFullSlam && particles_opt->count() == 0) pf.num_particles = kFullSlamDefaultParticles;
+  // A count given stays fixed (full SLAM's always does, SlamSystem).
+  if (particles_opt->count() > 0) pf.kld.enabled = false;
   if (!initial.empty()) params.initial_pose = {initial[0], initial[1], initial[2]};
   if (pf.inject && params.mode != SlamMode::kLocalizationOnly) {
     // Random particles on a map being built would map the scan from wherever they win.

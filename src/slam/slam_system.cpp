@@ -65,6 +65,18 @@ const char* slam_front_end_name(SlamFrontEnd f) {
 }
 
 namespace {
+// Full SLAM keeps the fixed particle count and single-Gaussian motion noise its defaults were chosen with:
+// KLD sampling and the wide motion samples are for localization on a fixed map (not evaluated on a map
+// being built from the estimates).
+ParticleFilterParams filter_params_for(const SlamParams& p) {
+  ParticleFilterParams f = p.pf;
+  if (p.mode == SlamMode::kFullSlam) {
+    f.kld.enabled = false;
+    f.action.wide_fraction = 0.0;
+  }
+  return f;
+}
+
 // The mapper of a mode: a growing map grows in mapping-only and full SLAM (localization maps nothing).
 MappingParams mapping_params_for(const SlamParams& p) {
   MappingParams m = p.mapping;
@@ -108,7 +120,7 @@ SlamSystem::SlamSystem(const SlamParams& params, SlamOutputs outputs)
       lidar_clock_(params.stream_clock),
       odometry_clock_(params.stream_clock),
       pose_clock_(params.stream_clock),
-      filter_(params.pf),
+      filter_(filter_params_for(params)),
       loop_(params.slam_loop) {
   if (params_.mode == SlamMode::kLocalizationOnly) {
     if (params_.localization_map.geometry().num_cells() == 0)
@@ -294,7 +306,13 @@ void SlamSystem::on_odometry(const odometry_t& msg, int64_t event_utime) {
                                    " rad since the previous message, more than the robot can move: taken as an "
                                    "odometry reset, not as motion (further jumps are counted in the summary)");
   }
-  if (!odometry_.add(*odom)) ++stats_.odometry_out_of_order;
+  if (!odometry_.add(*odom)) {
+    ++stats_.odometry_out_of_order;
+    return;
+  }
+  // A scan waits for the odometry to pass its end: this message may be the one (live, the pose then goes
+  // out now rather than at the next scan).
+  if (params_.mode != SlamMode::kMappingOnly && !pending_.empty()) process_ready(event_utime, false);
 }
 
 void SlamSystem::finish(int64_t event_utime) {

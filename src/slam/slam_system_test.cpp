@@ -66,6 +66,35 @@ TEST(SlamSystem, AScanWaitsForThePoseAtItsEnd) {
   EXPECT_EQ(s.map()(122, 100), 0);
 }
 
+// Localization and full SLAM place a scan by odometry: the odometry message that passes the scan's end
+// releases its pose at once (live, the pose does not wait for the next scan).
+TEST(SlamSystem, TheOdometryPastAScansEndReleasesItsPose) {
+  for (const SlamMode mode : {SlamMode::kFullSlam, SlamMode::kLocalizationOnly}) {
+    SlamParams p;
+    p.mode = mode;
+    p.pf.num_particles = 20;
+    if (mode == SlamMode::kLocalizationOnly) {
+      p.localization_map = OccupancyGrid::centered(4.0, 4.0, 0.05);
+      p.localization_map(70, 40) = 100;  // one wall cell to localize against
+    }
+    Recorder rec;
+    SlamSystem s(p, rec.outputs());
+    auto odom = [&](int64_t t, int64_t event) {
+      odometry_t o{};
+      o.utime = t;
+      s.on_odometry(o, event);
+    };
+    odom(1000000, 10);
+    s.on_lidar(scan_msg(1000000, 200000), 11);
+    odom(1100000, 12);
+    EXPECT_TRUE(rec.poses.empty()) << "the scan's end (t = 1.2 s) is not covered yet";
+    odom(1200000, 13);
+    ASSERT_EQ(rec.poses.size(), 1u) << slam_mode_name(mode);
+    EXPECT_EQ(rec.poses[0].first.utime, 1000000);
+    EXPECT_EQ(rec.poses[0].second, 13);  // on the odometry message, before any later scan
+  }
+}
+
 TEST(SlamSystem, MapEveryNScansAndAFinalMap) {
   Recorder rec;
   SlamParams p;
