@@ -326,11 +326,15 @@ int main(int argc, char** argv) {
   std::vector<Row> rows;
   rows.push_back(baseline(rx, pub, sample, baseline_count));
   // Mapping-only reads its poses from TRUE_POSE: on its default input (SLAM_POSE) it publishes no pose.
-  const std::vector<std::pair<std::string, std::vector<std::string>>> modes = {
+  std::vector<std::pair<std::string, std::vector<std::string>>> modes = {
       {"full SLAM (filter)", {}},
       {"--mapping-only (TRUE_POSE)", {"--mapping-only", "--pose-channel", kChannels.true_pose}},
       {"full SLAM scan_match", {"--set", "slam.front_end=scan_match"}},
   };
+  // Localization on the log's own map (LOG.map beside LOG.log), when there is one.
+  const std::filesystem::path map_path = std::filesystem::path(log).replace_extension(".map");
+  if (std::filesystem::exists(map_path))
+    modes.push_back({"--localization-only LOG.map", {"--localization-only", map_path.string()}});
   for (const auto& [what, args] : modes) {
     rows.push_back(slam_latency(what, args, events, speed, url, dir, rx, pub));
     std::fprintf(stderr, "%s: done\n", what.c_str());
