@@ -13,7 +13,8 @@ shared="${BOTLAB_SHARED_DIR:-$(pwd)/../shared}"
 work="$build/results"
 rm -rf "$work"
 mkdir -p "$work" docs
-tools=(slam_main slam_eval map_compare astar_test mapping_benchmark localization_benchmark log2tum relations_error botgui)
+tools=(slam_main slam_eval map_compare astar_test mapping_benchmark localization_benchmark log2tum relations_error botgui
+       carmen2lcm slam_latency_benchmark)
 bash scripts/build.sh "$build" "${tools[@]}" >/dev/null
 say() { echo "results: $*" >&2; }
 
@@ -51,7 +52,12 @@ if [ -d "$shared/botlab/astar" ]; then
   "$build/bin/astar_test" --dir "$shared/botlab/astar" --cpu-time --json "$work/astar_botlab.json" -q >/dev/null || true
 fi
 
-# 4. Long runs.
+# 4. Live latency: slam_main as a child on a private ttl=0 port, a shipped log replayed at 10 Hz.
+say "live latency (scripts/slam_latency_benchmark.sh)"
+bash scripts/slam_latency_benchmark.sh 'udpm://239.255.76.67:7951?ttl=0' --speed 2 >"$work/latency.txt" 2>/dev/null ||
+  echo "FAILED" >>"$work/latency.txt"
+
+# 5. Long runs.
 if [ -f "$shared/datasets/intel.orig.bag" ]; then
   say "Intel Research Lab (scripts/intel_benchmark.sh)"
   bash scripts/intel_benchmark.sh "$build" "$work/intel" >"$work/intel.txt" 2>&1 || echo "FAILED" >>"$work/intel.txt"
@@ -60,6 +66,13 @@ if [ -f "$shared/datasets/intel.orig.bag" ]; then
     "$build/bin/botgui" --log "$work/intel/filter/slam.log" --png docs/results_intel.png --width 1200 \
       --hide particles laser frontiers -q >/dev/null 2>&1 || rm -f docs/results_intel.png
   fi
+fi
+if [ -f "$shared/datasets/intel-corrected.log.gz" ]; then
+  say "corrected Intel with synthetic odometry noise (scripts/intel_noise_benchmark.sh)"
+  parts="1 2"
+  [ $quick = 0 ] && parts="1 2 3"
+  INTEL_PARTS="$parts" BOTLAB_SHARED_DIR="$shared" bash scripts/intel_noise_benchmark.sh "$build" "$work/intel_noise" \
+    >"$work/intel_noise.txt" 2>&1 || echo "FAILED" >>"$work/intel_noise.txt"
 fi
 if [ $quick = 0 ]; then
   say "exploration across seeds (scripts/explore_seeds.sh)"
@@ -126,11 +139,15 @@ def verbatim(title, path, note):
     if not os.path.exists(path):
         print(note + "\n"); return
     print("```"); print(open(path).read().rstrip()); print("```\n")
+verbatim("Live latency, LIDAR to SLAM_POSE at 10 Hz", f"{work}/latency.txt",
+         "Not run: `build/bin/slam_latency_benchmark` is not built.")
 verbatim("Intel Research Lab (raw odometry), relations metric", f"{work}/intel.txt",
          f"Not run: no {shared}/datasets/intel.orig.bag.")
 if os.path.exists(f"{work}/intel.txt") and os.path.exists("docs/results_intel.png"):
     print("The map `slam_main` built with its defaults, and its trajectory (blue), drawn by `botgui --png`:\n")
     print("![Intel Research Lab: slam_main's map and trajectory](results_intel.png)\n")
+verbatim("Corrected Intel with synthetic odometry noise" + ("" if not quick else " (parts 1 and 2: `--quick`)"),
+         f"{work}/intel_noise.txt", f"Not run: no {shared}/datasets/intel-corrected.log.gz.")
 verbatim("Exploration, every world at seeds 1-5", f"{work}/explore_seeds.txt",
          "Not run: `--quick`." if quick else "Not run.")
 EOF
