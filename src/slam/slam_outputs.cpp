@@ -107,6 +107,8 @@ nlohmann::json slam_summary(const SlamSystem& system) {
   j["odometry_jumps"] = s.odometry_jumps;
   j["odometry_rejected"] = s.odometry_rejected;
   j["odometry_out_of_order"] = s.odometry_out_of_order;
+  j["odometry_disagreements"] = s.odometry_disagreements;
+  j["odometry_frozen_scans"] = s.odometry_frozen_scans;
   j["scans_out_of_order"] = s.scans_out_of_order;
   j["scans_stamp_outliers"] = s.scans_stamp_outliers;
   j["odometry_stamp_outliers"] = s.odometry_stamp_outliers;

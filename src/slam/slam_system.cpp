@@ -678,6 +678,29 @@ const LaserScan& SlamSystem::gate_unmapped_beams(const LaserScan& scan, const Po
   return gated_;
 }
 
+void SlamSystem::check_odometry(const LaserScan& scan, const Pose2D& odometry_end, const Pose2D& estimate) {
+  if (have_check_) {
+    odometry_check_.add(relative(check_odometry_, odometry_end), relative(check_estimate_, estimate), scan);
+    stats_.odometry_disagreements = odometry_check_.disagreements();
+    stats_.odometry_frozen_scans = odometry_check_.frozen_scans();
+  }
+  check_odometry_ = odometry_end, check_estimate_ = estimate, have_check_ = true;
+  if (stats_.odometry_frozen_scans > 0)
+    warn_once("odometry-frozen", "the odometry stood still while the scans showed the robot moving (from utime " +
+                                     std::to_string(scan.utime) + "): frozen odometry? the estimate cannot follow "
+                                     "the robot without it (the count is in the summary)");
+  // A stretch now and then is corrected hard (a wheel slips); odometry that lies does it on many.
+  constexpr int64_t kMinDisagreements = 10;
+  constexpr double kShare = 0.3;
+  const int64_t n = odometry_check_.stretches();
+  if (stats_.odometry_disagreements >= kMinDisagreements &&
+      static_cast<double>(stats_.odometry_disagreements) > kShare * static_cast<double>(n))
+    warn_once("odometry-disagrees", "the scans contradict the odometry on " +
+                                        std::to_string(stats_.odometry_disagreements) + " of " + std::to_string(n) +
+                                        " stretches of travel (a wrong odometry calibration, slip?): the estimate "
+                                        "follows the scans (the count is in the summary)");
+}
+
 void SlamSystem::process_scan(const LaserScan& scan, const Pose2D& start, const Pose2D& end, int64_t event_utime) {
   // Mapping-only: start and end are the given poses. Localization and full SLAM: they are odometry,
   // and the estimate replaces the end pose; the start pose keeps odometry's motion within the scan
@@ -692,6 +715,7 @@ void SlamSystem::process_scan(const LaserScan& scan, const Pose2D& start, const 
     e_pose = localize(scan, start, end, &map_it);
     s_pose = compose(e_pose, relative(end, start));
   }
+  if (estimated) check_odometry(scan, end, e_pose);
   corrected_ = false;
   if (map_it && has_returns(scan)) map_scan(scan, s_pose, e_pose, end);
   if (corrected_) e_pose = compose(pending_correction_, e_pose);  // a loop closure moved the map frame

@@ -39,6 +39,7 @@
 #include "slam/loop_closer.hpp"
 #include "slam/mapping.hpp"
 #include "slam/occupancy_grid.hpp"
+#include "slam/odometry_check.hpp"
 #include "slam/particle_filter.hpp"
 #include "slam/scan_match_slam.hpp"
 #include "slam/scan_matcher.hpp"
@@ -189,6 +190,8 @@ struct SlamStats {
   int64_t odometry_jumps = 0;        // implausible steps taken as odometry resets (no motion)
   int64_t odometry_rejected = 0;     // odometry with a NaN or infinite field: ignored
   int64_t odometry_out_of_order = 0; // not after the newest odometry (a duplicate, or time went backwards): ignored
+  int64_t odometry_disagreements = 0;  // steps the scans corrected far beyond the odometry's noise (OdometryCheck)
+  int64_t odometry_frozen_scans = 0;   // scans of still odometry while the scans showed motion (OdometryCheck)
   int64_t scans_out_of_order = 0;    // utime not after the previous scan's (time went backwards): dropped
   int64_t scans_stamp_outliers = 0;     // utime far from the scan stream's recent stamps: dropped
   int64_t odometry_stamp_outliers = 0;  // the same for ODOMETRY
@@ -296,6 +299,10 @@ class SlamSystem {
   PoseBuffer poses_;      // the pose input (mapping-only)
   PoseBuffer odometry_;   // for the action model of localization and full SLAM
   OdometryContinuity odometry_continuity_;  // odometry resets become no motion
+  OdometryCheck odometry_check_;            // odometry the scans contradict (counted, said once)
+  Pose2D check_odometry_, check_estimate_;  // the previous scan's odometry and estimate
+  bool have_check_ = false;
+  void check_odometry(const LaserScan& scan, const Pose2D& odometry_end, const Pose2D& estimate);
   StreamClock lidar_clock_, odometry_clock_, pose_clock_;
   // A restarted stream: what was waiting on the old one is dropped.
   void on_stream_restart(const char* stream, int64_t utime);

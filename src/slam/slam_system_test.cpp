@@ -388,6 +388,34 @@ TEST(SlamSystem, ScanMatchFrontEndPublishesItsEstimatesAndTheOptimisedTrajectory
   EXPECT_GT(occupied, 0);
 }
 
+// Odometry that lies (it reads 40% long) is followed by the scans, and the stretches it contradicts are
+// counted; the robot on true odometry counts none.
+TEST(SlamSystem, OdometryTheScansContradictIsCounted) {
+  for (const double scale : {1.0, 1.4}) {
+    SlamParams p;
+    p.mode = SlamMode::kFullSlam;
+    p.front_end = SlamFrontEnd::kScanMatch;
+    Recorder rec;
+    SlamSystem s(p, rec.outputs());
+    const int64_t t0 = 1'700'000'000'000'000;
+    for (int k = 0; k < 30; ++k) {
+      const int64_t t = t0 + k * 200000;
+      for (int j = 0; j < 10; ++j) {
+        odometry_t m{};
+        m.utime = t + j * 20000;
+        m.x = static_cast<float>(scale * 0.05 * k);
+        s.on_odometry(m, m.utime);
+      }
+      s.on_lidar(room_scan(t, 190000, 0.05 * k), t);
+    }
+    s.finish(t0 + 30 * 200000);
+    ASSERT_NEAR(s.trajectory().back().pose.x, 0.05 * 29, 0.05) << "scale " << scale;
+    if (scale == 1.0) EXPECT_EQ(s.stats().odometry_disagreements, 0);
+    else EXPECT_GE(s.stats().odometry_disagreements, 1);
+    EXPECT_EQ(s.stats().odometry_frozen_scans, 0);
+  }
+}
+
 TEST(SlamSystem, AStationaryRobotIsSaidOnce) {
   SlamParams p;
   p.mode = SlamMode::kFullSlam;
