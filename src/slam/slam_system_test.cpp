@@ -339,6 +339,20 @@ lidar_t room_scan(int64_t t, int64_t span, double x, int n = 90) {
   }
   return m;
 }
+// Drives the room along x at 0.05 m a scan from t0, odometry reading odometry_scale times the motion: ten
+// messages a scan period, the step between scans and none during one.
+void drive_room(SlamSystem& s, int64_t t0, int scans, double odometry_scale) {
+  for (int k = 0; k < scans; ++k) {
+    const int64_t t = t0 + k * 200000;
+    for (int j = 0; j < 10; ++j) {
+      odometry_t m{};
+      m.utime = t + j * 20000;
+      m.x = static_cast<float>(odometry_scale * 0.05 * k);
+      s.on_odometry(m, m.utime);
+    }
+    s.on_lidar(room_scan(t, 190000, 0.05 * k), t);
+  }
+}
 }  // namespace
 
 TEST(SlamSystem, ScanMatchFrontEndPublishesItsEstimatesAndTheOptimisedTrajectory) {
@@ -353,19 +367,8 @@ TEST(SlamSystem, ScanMatchFrontEndPublishesItsEstimatesAndTheOptimisedTrajectory
   SlamSystem s(p, o);
   EXPECT_TRUE(s.loop_closure_ran());
   const int64_t t0 = 1'700'000'000'000'000;
-  auto odom = [&](int64_t t, double x) {
-    odometry_t m{};
-    m.utime = t;
-    m.x = static_cast<float>(x);
-    s.on_odometry(m, t);
-  };
   const int scans = 30;
-  for (int k = 0; k < scans; ++k) {
-    const int64_t t = t0 + k * 200000;
-    // A step between scans, still during one; odometry reads 20% short.
-    for (int j = 0; j < 10; ++j) odom(t + j * 20000, 0.04 * k);
-    s.on_lidar(room_scan(t, 190000, 0.05 * k), t);
-  }
+  drive_room(s, t0, scans, 0.8);  // odometry reads 20% short
   s.finish(t0 + scans * 200000);
   EXPECT_EQ(particles, 0);
   ASSERT_GE(rec.poses.size(), static_cast<std::size_t>(scans - 1));
@@ -398,16 +401,7 @@ TEST(SlamSystem, OdometryTheScansContradictIsCounted) {
     Recorder rec;
     SlamSystem s(p, rec.outputs());
     const int64_t t0 = 1'700'000'000'000'000;
-    for (int k = 0; k < 30; ++k) {
-      const int64_t t = t0 + k * 200000;
-      for (int j = 0; j < 10; ++j) {
-        odometry_t m{};
-        m.utime = t + j * 20000;
-        m.x = static_cast<float>(scale * 0.05 * k);
-        s.on_odometry(m, m.utime);
-      }
-      s.on_lidar(room_scan(t, 190000, 0.05 * k), t);
-    }
+    drive_room(s, t0, 30, scale);
     s.finish(t0 + 30 * 200000);
     ASSERT_NEAR(s.trajectory().back().pose.x, 0.05 * 29, 0.05) << "scale " << scale;
     if (scale == 1.0) EXPECT_EQ(s.stats().odometry_disagreements, 0);
