@@ -13,6 +13,7 @@
 #include <CLI/CLI.hpp>
 
 #include "rplidar_emulator.hpp"
+#include "latency_quantile.hpp"
 #include "rplidar_test_util.hpp"
 
 using namespace rplidar_test;
@@ -25,13 +26,6 @@ struct Row {
   std::vector<double> ms;         // from the revolution's last sample's bytes
   std::vector<double> closed_ms;  // from the bytes that complete it (see SentRevolution::closed)
 };
-
-double quantile(std::vector<double> v, double q) {
-  if (v.empty()) return NAN;
-  std::sort(v.begin(), v.end());
-  const std::size_t i = std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size() - 1) + 0.5));
-  return v[i];
-}
 
 Row driver_latency(const std::string& mode, const std::vector<rplidar_emu::EmuRevolution>& revs, double seconds,
                    const std::string& url, const std::string& dir) {

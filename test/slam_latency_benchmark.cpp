@@ -33,6 +33,7 @@
 #include "common/lcm_log.hpp"
 #include "common/lcm_subscribe.hpp"
 #include "common/lcm_url.hpp"
+#include "latency_quantile.hpp"
 #include "test_process.hpp"
 
 using Clock = std::chrono::steady_clock;
@@ -79,13 +80,6 @@ std::vector<Event> read_events(const std::string& path, double seconds, double l
     std::stable_sort(out.begin(), out.end(), [](const Event& a, const Event& b) { return a.log_utime < b.log_utime; });
   }
   return out;
-}
-
-double quantile(std::vector<double> v, double q) {
-  if (v.empty()) return NAN;
-  std::sort(v.begin(), v.end());
-  const std::size_t i = std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size() - 1) + 0.5));
-  return v[i];
 }
 
 // SLAM_POSE (and the baseline's lidar_t) received on this process's own thread, stamped on arrival;
