@@ -1,0 +1,10 @@
+# botlab_all_targets(OUT DIR): every target defined in DIR and the directories below it.
+function(botlab_all_targets out dir)
+  get_property(found DIRECTORY "${dir}" PROPERTY BUILDSYSTEM_TARGETS)
+  get_property(subdirs DIRECTORY "${dir}" PROPERTY SUBDIRECTORIES)
+  foreach(sub IN LISTS subdirs)
+    botlab_all_targets(below "${sub}")
+    list(APPEND found ${below})
+  endforeach()
+  set(${out} ${found} PARENT_SCOPE)
+endfunction()
