@@ -1,5 +1,5 @@
 // Messages that real robots send wrong, each replayed through SlamSystem
-// (slam_main's core) on a shipped simulator log that the test tampers with:
+// (slam_main's core, fed as slam_main feeds it: slam/slam_lcm.hpp) on a shipped simulator log that the test tampers with:
 //  - odometry that jumps by metres: from the middle of the log the ODOMETRY is shifted by about 5 m and
 //    turned (a driver restart that re-zeroes it, a reset by another process). The jump is not motion:
 //    it is taken as an odometry reset (counted, one warning), the particles are not teleported, and
@@ -19,6 +19,7 @@
 
 #include "common/lcm_log.hpp"
 #include "slam/map_file.hpp"
+#include "slam/slam_lcm.hpp"
 #include "slam/slam_system.hpp"
 #include "slam/trajectory_metrics.hpp"
 
@@ -66,14 +67,14 @@ Replay replay(const std::string& log, const SlamParams& p, const Tamper& tamper)
   LogReader reader(log);
   reader.set_warning_sink([](const std::string&) {});
   reader.on<lidar_t>("LIDAR", [&](const lidar_t& m, int64_t t) {
-    if (tamper.lidar) tamper.lidar(system, m, t); else system.on_lidar(m, t);
+    if (tamper.lidar) tamper.lidar(system, m, t); else feed_lidar(system, m, t);
   });
   reader.on<pose_xyt_t>("TRUE_POSE", [&](const pose_xyt_t& m, int64_t t) {
     truth.push_back(timed_pose_from_msg(m));
     if (tamper.true_pose) tamper.true_pose(system, m, t);
   });
   reader.on<odometry_t>("ODOMETRY", [&](const odometry_t& m, int64_t t) {
-    if (tamper.odometry) tamper.odometry(system, m, t); else system.on_odometry(m, t);
+    if (tamper.odometry) tamper.odometry(system, m, t); else feed_odometry(system, m, t);
   });
   reader.run();
   system.finish(reader.stats().last_utime);
@@ -134,7 +135,7 @@ Tamper odometry_jump_at(int64_t jump_utime) {
       o.y = static_cast<float>(moved.y);
       o.theta = static_cast<float>(moved.theta);
     }
-    s.on_odometry(o, ev);
+    feed_odometry(s, o, ev);
   };
   return t;
 }
@@ -202,7 +203,7 @@ TEST(OdometryJump, NoJumpIsReportedOnUnmodifiedLogs) {
     SlamSystem system(p, {});
     LogReader reader(log);
     reader.set_warning_sink([](const std::string&) {});
-    reader.on<odometry_t>("ODOMETRY", [&](const odometry_t& m, int64_t t) { system.on_odometry(m, t); });
+    reader.on<odometry_t>("ODOMETRY", [&](const odometry_t& m, int64_t t) { feed_odometry(system, m, t); });
     reader.run();
     EXPECT_GT(system.stats().odometry_received, 100) << log;
     EXPECT_EQ(system.stats().odometry_jumps, 0) << log;
@@ -224,21 +225,21 @@ TEST(TimeGoingBackwards, StaleOdometryAndAReplayedScanAreIgnoredAndCounted) {
   std::deque<lidar_t> recent;
   Tamper t;
   t.odometry = [&](SlamSystem& s, const odometry_t& m, int64_t ev) {
-    s.on_odometry(m, ev);
+    feed_odometry(s, m, ev);
     if (!stale_sent && m.utime >= stale_at) {
       odometry_t old = m;
       old.utime -= 1'000'000;
       old.x += 0.5f;  // were it used, a visible error
-      s.on_odometry(old, ev);
+      feed_odometry(s, old, ev);
       stale_sent = true;
     }
   };
   t.lidar = [&](SlamSystem& s, const lidar_t& m, int64_t ev) {
-    s.on_lidar(m, ev);
+    feed_lidar(s, m, ev);
     recent.push_back(m);
     while (recent.size() > 11) recent.pop_front();  // 5 Hz: the front is 2 s old
     if (!replay_sent && m.utime >= replay_at && recent.size() == 11) {
-      s.on_lidar(recent.front(), ev);
+      feed_lidar(s, recent.front(), ev);
       replay_sent = true;
     }
   };
@@ -263,7 +264,7 @@ TEST(PosesOutsideTheMap, TheMapIsClippedNotGrownAndSaysSo) {
   p.map_grows = false;
   p.map_geometry = GridGeometry{-1.5, -1.5, 0.05, 60, 60};
   Tamper t;
-  t.true_pose = [](SlamSystem& s, const pose_xyt_t& m, int64_t ev) { s.on_pose(m, ev); };
+  t.true_pose = [](SlamSystem& s, const pose_xyt_t& m, int64_t ev) { feed_pose(s, m, ev); };
   const Replay r = replay(data(kLog), p, t);
   EXPECT_EQ(r.map_geometry.width, 60);
   EXPECT_EQ(r.map_geometry.height, 60);

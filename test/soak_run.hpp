@@ -21,6 +21,7 @@
 #include "reliability_sim.hpp"
 #include "slam/map_metrics.hpp"
 #include "slam/mapping.hpp"
+#include "slam/slam_lcm.hpp"
 #include "slam/slam_system.hpp"
 
 namespace botlab_test {
@@ -120,15 +121,15 @@ class FullSlamTracker : public SoakTracker {
     p.map_every_n_scans = 0;                  // nobody listens: publish only at the end
     p.particles_every_n_scans = 0;
     botlab::SlamOutputs o;
-    o.pose = [this](const pose_xyt_t& m, int64_t) { on_pose(m.utime); };
+    o.pose = [this](const botlab::TimedPose& p, int64_t) { on_pose(p.utime); };
     o.warning = [](const std::string& w) { std::fprintf(stderr, "soak: SLAM: %s\n", w.c_str()); };
     slam_ = std::make_unique<botlab::SlamSystem>(p, std::move(o));
-    run->set_odometry_sink([this](const botlab::TimedPose& tp) { slam_->on_odometry(botlab::odometry_to_msg(tp), tp.utime); });
+    run->set_odometry_sink([this](const botlab::TimedPose& tp) { botlab::feed_odometry(*slam_, botlab::odometry_to_msg(tp), tp.utime); });
   }
   void on_scan(const botlab::SimScan& s, std::vector<SoakEstimate>* out) override {
     truth_[s.scan.utime] = s.true_end.pose;
     out_ = out;
-    slam_->on_lidar(botlab::scan_to_msg(s.scan), s.scan.utime);
+    botlab::feed_lidar(*slam_, botlab::scan_to_msg(s.scan), s.scan.utime);
     out_ = nullptr;
   }
   const botlab::OccupancyGrid& map() const override { return slam_->map(); }
@@ -141,7 +142,7 @@ class FullSlamTracker : public SoakTracker {
   void on_pose(int64_t utime) {
     const auto it = truth_.find(utime);
     if (it == truth_.end() || out_ == nullptr || slam_->trajectory().empty()) return;
-    const botlab::FilterQuality& q = slam_->filter().quality();
+    const botlab::FilterQuality& q = slam_->filter_quality();
     out_->push_back({utime, slam_->trajectory().back().pose, it->second, q.updated && q.lost});
     // Scans up to this one are done (processed or dropped): forget their truth.
     for (auto j = truth_.begin(); j != truth_.end();) j = j->first <= utime ? truth_.erase(j) : std::next(j);

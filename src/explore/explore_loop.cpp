@@ -11,6 +11,7 @@
 #include "planning/path_msg.hpp"
 #include "slam/map_metrics.hpp"
 #include "slam/occupancy_grid_msg.hpp"
+#include "slam/slam_lcm.hpp"
 
 namespace botlab {
 
@@ -42,11 +43,12 @@ ExploreLoop::ExploreLoop(World world, const ExploreLoopParams& params, ExploreTa
       controller_(params.controller) {
   if (!(p_.control_rate_hz > 0.0)) throw std::invalid_argument("control_rate_hz must be positive");
   if (!(p_.max_sim_s > 0.0)) throw std::invalid_argument("max_sim_s must be positive");
-  SlamOutputs out;
+  // SLAM speaks plain types; the loop feeds and taps it in messages, as slam_main does (slam/slam_lcm.hpp).
+  SlamMessageOutputs out;
   out.pose = [this](const pose_xyt_t& m, int64_t) { on_slam_pose(m); };
   out.map = [this](const occupancy_grid_t& m, int64_t) { on_slam_map(m); };
   out.warning = [](const std::string& w) { std::fprintf(stderr, "explore: SLAM: %s\n", w.c_str()); };
-  slam_ = std::make_unique<SlamSystem>(slam_params_for(p_), std::move(out));
+  slam_ = std::make_unique<SlamSystem>(slam_params_for(p_), message_outputs(std::move(out)));
 }
 
 void ExploreLoop::handle(const ExplorationStep& step, int64_t utime) {
@@ -106,11 +108,11 @@ void ExploreLoop::feed_sim_outputs() {
   const bool full = p_.slam_mode == ExploreSlamMode::kFull;
   // Poses first: SLAM processes a scan once its pose input (odometry, or the true poses) reaches its end.
   for (const TimedPose& o : out.odometry) {
-    if (full) slam_->on_odometry(odometry_to_msg(o), o.utime);
+    if (full) feed_odometry(*slam_, odometry_to_msg(o), o.utime);
     if (taps_.odometry) taps_.odometry(o);
   }
   for (const TimedPose& t : out.true_poses) {
-    if (!full) slam_->on_pose(pose_to_msg(t), t.utime);
+    if (!full) feed_pose(*slam_, pose_to_msg(t), t.utime);
     if (taps_.true_pose) taps_.true_pose(t);
   }
   for (const SimCollision& c : out.collisions) {
@@ -124,7 +126,7 @@ void ExploreLoop::feed_sim_outputs() {
     true_at_scan_[s.scan.utime] = s.true_end.pose;
     const lidar_t msg = scan_to_msg(s.scan);
     if (taps_.lidar) taps_.lidar(msg);
-    slam_->on_lidar(msg, s.scan.utime);
+    feed_lidar(*slam_, msg, s.scan.utime);
   }
 }
 

@@ -9,9 +9,11 @@
 
 #include <lcm/lcm-cpp.hpp>
 
+#include "common/lcm_convert.hpp"
 #include "common/lcm_subscribe.hpp"
 #include "common/stream_clock.hpp"
 #include "common/time_utils.hpp"
+#include "slam/slam_lcm.hpp"
 
 namespace botlab {
 namespace {
@@ -19,7 +21,7 @@ namespace {
 std::atomic<bool> g_stop{false};
 extern "C" void on_signal(int) { g_stop = true; }
 
-// Hands the subscribed messages to the system with their receive times, timing the system's work.
+// Hands the subscribed messages to the system (slam_lcm.hpp) with their receive times, timing its work.
 struct Handler {
   SlamSystem* system;
   double processing_s = 0.0;
@@ -46,7 +48,7 @@ int run_slam_live(const std::string& lcm_url, const SlamRunOptions& opt, SlamPar
   }
   std::unique_ptr<LogWriter> log;
   if (!opt.out_dir.empty()) log = open_slam_log(opt.out_dir);
-  SlamOutputs publish;
+  SlamMessageOutputs publish;
   const ChannelNames ch = opt.channels;
   publish.pose = [&lcm, ch](const pose_xyt_t& m, int64_t) { lcm.publish(ch.slam_pose, &m); };
   publish.map = [&lcm, ch](const occupancy_grid_t& m, int64_t) { lcm.publish(ch.slam_map, &m); };
@@ -65,12 +67,12 @@ int run_slam_live(const std::string& lcm_url, const SlamRunOptions& opt, SlamPar
   auto process_newest_scan = [&]() {
     while (scans.size() > 1) {
       const auto& s = scans.front();
-      h.timed([&](int64_t) { system.on_lidar_dropped(s.first, s.second); });
+      h.timed([&](int64_t) { feed_lidar_dropped(system, s.first, s.second); });
       scans.pop_front();
     }
     if (scans.empty()) return;
     const auto& s = scans.front();
-    h.timed([&](int64_t) { system.on_lidar(s.first, s.second); });
+    h.timed([&](int64_t) { feed_lidar(system, s.first, s.second); });
     scans.pop_front();
     if (live.busy_ms_per_scan > 0.0) {
       const double until = monotonic_seconds() + 1e-3 * live.busy_ms_per_scan;
@@ -79,7 +81,7 @@ int run_slam_live(const std::string& lcm_url, const SlamRunOptions& opt, SlamPar
     }
   };
   sub.subscribe<pose_xyt_t>(pose_channel, [&](const pose_xyt_t& m, const std::string&) {
-    h.timed([&](int64_t t) { system.on_pose(m, t); });
+    h.timed([&](int64_t t) { feed_pose(system, m, t); });
   });
   std::vector<TimedPose> truth;  // TRUE_POSE, for the error statistics of localization and SLAM
   StreamClock truth_clock;       // its stamps checked like the inputs' (common/stream_clock.hpp)
@@ -90,7 +92,7 @@ int run_slam_live(const std::string& lcm_url, const SlamRunOptions& opt, SlamPar
     });
   if (ch.odometry != pose_channel)
     sub.subscribe<odometry_t>(ch.odometry, [&](const odometry_t& m, const std::string&) {
-      h.timed([&](int64_t t) { system.on_odometry(m, t); });
+      h.timed([&](int64_t t) { feed_odometry(system, m, t); });
     });
 
   g_stop = false;

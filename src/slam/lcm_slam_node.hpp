@@ -12,7 +12,7 @@ namespace botlab {
 // How the live node keeps up. Every message is taken off the socket as soon as it arrives (odometry and
 // poses go straight to the system, which is cheap), so none is lost to a full receive buffer while a scan
 // is processed; scans queue, and when several wait only the newest is processed: the older ones are
-// dropped (counted, SlamSystem::on_lidar_dropped). Each scan is still paired with the odometry of its own
+// dropped (counted, SlamSystem::on_scan_dropped). Each scan is still paired with the odometry of its own
 // time (the pose buffer), so a slow machine processes fewer scans, not worse ones.
 struct SlamLiveOptions {
   // Test and benchmark aid: spend this long (busy, on the CPU) after each processed scan, as a slower

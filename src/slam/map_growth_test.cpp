@@ -6,7 +6,6 @@
 
 #include "slam/map_metrics.hpp"
 #include "slam/mapping.hpp"
-#include "slam/occupancy_grid_msg.hpp"
 #include "slam/slam_system.hpp"
 
 using namespace botlab;
@@ -23,8 +22,8 @@ LaserScan scan_of(std::vector<float> thetas, std::vector<float> ranges) {
 }
 
 // n beams evenly around the robot, all at range r, times spanning [t, t + span].
-lidar_t ring_scan(int64_t t, int64_t span, int n, float r) {
-  lidar_t m;
+ScanMessage ring_scan(int64_t t, int64_t span, int n, float r) {
+  ScanMessage m;
   m.utime = t;
   m.num_ranges = n;
   for (int i = 0; i < n; ++i) {
@@ -36,14 +35,7 @@ lidar_t ring_scan(int64_t t, int64_t span, int n, float r) {
   return m;
 }
 
-pose_xyt_t pose_msg(int64_t t, double x, double y) {
-  pose_xyt_t p;
-  p.utime = t;
-  p.x = static_cast<float>(x);
-  p.y = static_cast<float>(y);
-  p.theta = 0;
-  return p;
-}
+TimedPose pose_at(int64_t t, double x, double y) { return {t, {x, y, 0.0}}; }
 
 }  // namespace
 
@@ -145,34 +137,34 @@ TEST(MapperGrowth, AGrowingGridKeepsEveryHitAClippedOneCountsThemOutside) {
 
 TEST(SlamSystemGrowth, MappingOnlyGrowsAroundTheFirstPoseAndAnExplicitFixedMapClips) {
   // Mapping-only from given poses along a 30 m drive starting at (100, 50): scans of 2 m rings.
-  const auto run = [](bool grows, std::vector<occupancy_grid_t>* maps) {
+  const auto run = [](bool grows, std::vector<GridGeometry>* maps) {
     SlamParams p;
     p.mode = SlamMode::kMappingOnly;
     p.map_grows = grows;
     p.map_publish_cells_per_scan = 0;
     SlamOutputs out;
-    out.map = [maps](const occupancy_grid_t& m, int64_t) { maps->push_back(m); };
+    out.map = [maps](const OccupancyGrid& m, int64_t, int64_t) { maps->push_back(m.geometry()); };
     SlamSystem s(p, out);
     for (int k = 0; k <= 60; ++k) {
       const int64_t t = 1000000 + k * 200000;
-      s.on_pose(pose_msg(t, 100.0 + 0.5 * k, 50.0), t);
-      s.on_lidar(ring_scan(t, 1000, 90, 2.0f), t);
+      s.on_pose(pose_at(t, 100.0 + 0.5 * k, 50.0), t);
+      s.on_scan(ring_scan(t, 1000, 90, 2.0f), t);
     }
-    s.on_pose(pose_msg(1000000 + 61 * 200000, 130.5, 50.0), 0);
+    s.on_pose(pose_at(1000000 + 61 * 200000, 130.5, 50.0), 0);
     s.finish(0);
     return s.stats();
   };
-  std::vector<occupancy_grid_t> grown_maps, fixed_maps;
+  std::vector<GridGeometry> grown_maps, fixed_maps;
   const SlamStats grown = run(true, &grown_maps);
   const SlamStats fixed = run(false, &fixed_maps);
   EXPECT_EQ(grown.hits_outside_map, 0);
   EXPECT_GT(grown.map_growths, 0);
   ASSERT_FALSE(grown_maps.empty());
   // The first map starts around the first pose, the last holds the whole drive.
-  const occupancy_grid_t& first = grown_maps.front();
+  const GridGeometry& first = grown_maps.front();
   EXPECT_LE(first.origin_x, 98.0f);
   EXPECT_GE(first.origin_x + first.width * first.meters_per_cell, 102.0f);
-  const occupancy_grid_t& last = grown_maps.back();
+  const GridGeometry& last = grown_maps.back();
   EXPECT_LE(last.origin_x, 98.0f);
   EXPECT_GE(last.origin_x + last.width * last.meters_per_cell, 132.0f);
   EXPECT_LE(last.width * last.height, 800 * 200);  // whole 5 m blocks around the drive, not a box from (0, 0)
@@ -191,13 +183,13 @@ TEST(SlamSystemGrowth, SlamMapIsPublishedWithinItsSizeBudget) {
   p.map_publish_cells_per_scan = 10000;  // the 10 m x 10 m start (40000 cells) every 4th scan
   int published = 0;
   SlamOutputs out;
-  out.map = [&published](const occupancy_grid_t&, int64_t) { ++published; };
+  out.map = [&published](const OccupancyGrid&, int64_t, int64_t) { ++published; };
   SlamSystem s(p, out);
   const int scans = 40;
   for (int k = 0; k <= scans; ++k) {
     const int64_t t = 1000000 + k * 200000;
-    s.on_pose(pose_msg(t, 0.01 * k, 0.0), t);
-    if (k < scans) s.on_lidar(ring_scan(t, 1000, 90, 1.0f), t);
+    s.on_pose(pose_at(t, 0.01 * k, 0.0), t);
+    if (k < scans) s.on_scan(ring_scan(t, 1000, 90, 1.0f), t);
   }
   ASSERT_EQ(s.map().num_cells(), 40000u);
   EXPECT_EQ(s.stats().scans_processed, scans);

@@ -1,9 +1,9 @@
 #pragma once
 // Full SLAM's scan-matching front end (slam_main slam.front_end: scan_match): graph SLAM
 // (slam/graph_slam.hpp: scan matching against a rolling local map, a pose graph, loop closure) fed one
-// scan at a time by SlamSystem, which keeps the occupancy grid it publishes: each new pose-graph node's
-// scan is mapped at its estimate as it comes (the map grows), and the map is rebuilt from every node
-// scan at the optimised poses after each optimisation and at finish(). Poses are in the map frame, the
+// scan at a time (slam/scan_match_estimator.hpp holds it with the occupancy grid it maps into): each new
+// pose-graph node's scan is mapped at its estimate as it comes (the map grows), and the map is rebuilt from
+// every node scan at the optimised poses after each optimisation and at finish(). Poses are in the map frame, the
 // graph's first node at `initial_pose`. Plain library: project types in and out.
 #include <vector>
 

@@ -11,9 +11,11 @@
 #include <stdexcept>
 #include <vector>
 
+#include "common/lcm_convert.hpp"
 #include "common/lcm_log.hpp"
 #include "common/progress_bar.hpp"
 #include "common/time_utils.hpp"
+#include "slam/slam_lcm.hpp"
 
 namespace botlab {
 namespace {
@@ -57,7 +59,7 @@ OfflineResult run_slam_offline(const std::string& log_path, const SlamRunOptions
   const std::string pose_channel = opt.input_pose_channel();
   reader.on<lidar_t>(opt.channels.lidar, [&](const lidar_t& m, int64_t t) {
     if (opt.max_scans > 0 && system.stats().scans_received >= opt.max_scans) return;
-    timed([&] { system.on_lidar(m, t); });
+    timed([&] { feed_lidar(system, m, t); });
   });
   // The channels the log has, to name them when the lidar channel is not among them.
   std::map<std::string, int64_t> channel_events;
@@ -67,14 +69,14 @@ OfflineResult run_slam_offline(const std::string& log_path, const SlamRunOptions
   const bool estimating = params.mode != SlamMode::kMappingOnly;
   reader.on<pose_xyt_t>(pose_channel, [&](const pose_xyt_t& m, int64_t t) {
     if (estimating && pose_channel == opt.channels.true_pose) truth.push_back(timed_pose_from_msg(m));
-    timed([&] { system.on_pose(m, t); });
+    timed([&] { feed_pose(system, m, t); });
   });
   if (estimating && pose_channel != opt.channels.true_pose)
     reader.on<pose_xyt_t>(opt.channels.true_pose,
                           [&](const pose_xyt_t& m, int64_t) { truth.push_back(timed_pose_from_msg(m)); });
   if (opt.channels.odometry != pose_channel)
     reader.on<odometry_t>(opt.channels.odometry,
-                          [&](const odometry_t& m, int64_t t) { timed([&] { system.on_odometry(m, t); }); });
+                          [&](const odometry_t& m, int64_t t) { timed([&] { feed_odometry(system, m, t); }); });
 
   ProgressBar bar(opt.progress && !opt.quiet);
   const double wall0 = monotonic_seconds();

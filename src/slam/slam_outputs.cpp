@@ -63,8 +63,8 @@ std::unique_ptr<LogWriter> open_slam_log(const std::string& out_dir) {
   return std::make_unique<LogWriter>((std::filesystem::path(out_dir) / "slam.log").string(), LogWriteMode::kAtomic);
 }
 
-SlamOutputs recording_outputs(const SlamRunOptions& opt, LogWriter* log, SlamOutputs also) {
-  SlamOutputs o;
+SlamOutputs recording_outputs(const SlamRunOptions& opt, LogWriter* log, SlamMessageOutputs also) {
+  SlamMessageOutputs o;
   const ChannelNames ch = opt.channels;
   o.pose = [log, ch, f = also.pose](const pose_xyt_t& m, int64_t t) {
     if (log) log->write(ch.slam_pose, t, m);
@@ -82,7 +82,7 @@ SlamOutputs recording_outputs(const SlamRunOptions& opt, LogWriter* log, SlamOut
   o.warning = also.warning ? also.warning : [quiet](const std::string& w) {
     if (!quiet) std::cerr << "\nslam_main: warning: " << w << "\n";
   };
-  return o;
+  return message_outputs(std::move(o));
 }
 
 void configure_pose_echo(const SlamRunOptions& opt, SlamParams* params) {
@@ -162,7 +162,7 @@ void add_trajectory_results(const std::string& out_dir, const SlamSystem& system
                             nlohmann::json* summary) {
   if (system.params().mode == SlamMode::kMappingOnly) return;
   const SlamStats& s = system.stats();
-  const FilterQuality& q = system.filter().quality();
+  const FilterQuality& q = system.filter_quality();
   (*summary)["filter"] = {
       {"updates", s.filter_updates},
       {"scans_lost", s.scans_lost},

@@ -12,6 +12,7 @@
 
 #include "common/channels.hpp"
 #include "common/lcm_log.hpp"
+#include "slam/slam_lcm.hpp"
 #include "slam/slam_system.hpp"
 
 namespace botlab {
@@ -35,8 +36,9 @@ void prepare_output_dir(const std::string& out_dir);
 // when the writer is closed (common/lcm_log.hpp, LogWriteMode::kAtomic).
 std::unique_ptr<LogWriter> open_slam_log(const std::string& out_dir);
 
-// Outputs that record to `log` (may be null) and then call `also` (may be empty), on the configured channels.
-SlamOutputs recording_outputs(const SlamRunOptions& opt, LogWriter* log, SlamOutputs also = {});
+// Outputs that record to `log` (may be null) and then call `also` (may be empty), on the configured channels
+// (each output converted to its message once, slam_lcm.hpp).
+SlamOutputs recording_outputs(const SlamRunOptions& opt, LogWriter* log, SlamMessageOutputs also = {});
 
 // The parameters and counters of a run as JSON (the caller adds timing and input fields).
 nlohmann::json slam_summary(const SlamSystem& system);

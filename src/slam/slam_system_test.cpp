@@ -10,8 +10,8 @@ using namespace botlab;
 
 namespace {
 // A scan of n beams all at range r, times spanning [t, t + span].
-lidar_t scan_msg(int64_t t, int64_t span, int n = 8, float r = 1.0f) {
-  lidar_t m;
+ScanMessage scan_msg(int64_t t, int64_t span, int n = 8, float r = 1.0f) {
+  ScanMessage m;
   m.utime = t;
   m.num_ranges = n;
   for (int i = 0; i < n; ++i) {
@@ -22,22 +22,20 @@ lidar_t scan_msg(int64_t t, int64_t span, int n = 8, float r = 1.0f) {
   }
   return m;
 }
-pose_xyt_t pose_msg(int64_t t, float x = 0, float y = 0, float th = 0) {
-  pose_xyt_t p;
-  p.utime = t;
-  p.x = x;
-  p.y = y;
-  p.theta = th;
-  return p;
-}
+TimedPose pose_msg(int64_t t, double x = 0, double y = 0, double th = 0) { return {t, {x, y, th}}; }
+// A published map: its scan utime and width.
+struct PublishedMap {
+  int64_t utime;
+  int width;
+};
 struct Recorder {
-  std::vector<std::pair<pose_xyt_t, int64_t>> poses;
-  std::vector<std::pair<occupancy_grid_t, int64_t>> maps;
+  std::vector<std::pair<TimedPose, int64_t>> poses;
+  std::vector<std::pair<PublishedMap, int64_t>> maps;
   std::vector<std::string> warnings;
   SlamOutputs outputs() {
     SlamOutputs o;
-    o.pose = [this](const pose_xyt_t& m, int64_t t) { poses.push_back({m, t}); };
-    o.map = [this](const occupancy_grid_t& m, int64_t t) { maps.push_back({m, t}); };
+    o.pose = [this](const TimedPose& p, int64_t t) { poses.push_back({p, t}); };
+    o.map = [this](const OccupancyGrid& m, int64_t utime, int64_t t) { maps.push_back({{utime, m.width()}, t}); };
     o.warning = [this](const std::string& w) { warnings.push_back(w); };
     return o;
   }
@@ -48,7 +46,7 @@ TEST(SlamSystem, AScanWaitsForThePoseAtItsEnd) {
   Recorder rec;
   SlamSystem s(SlamParams{}, rec.outputs());
   s.on_pose(pose_msg(1000000), 10);
-  s.on_lidar(scan_msg(1000000, 200000), 11);
+  s.on_scan(scan_msg(1000000, 200000), 11);
   EXPECT_EQ(s.stats().scans_processed, 0);  // the end pose (t = 1.2 s) is not known yet
   s.on_pose(pose_msg(1100000), 12);
   EXPECT_EQ(s.stats().scans_processed, 0);
@@ -56,7 +54,7 @@ TEST(SlamSystem, AScanWaitsForThePoseAtItsEnd) {
   ASSERT_EQ(s.stats().scans_processed, 1);
   ASSERT_EQ(rec.poses.size(), 1u);
   EXPECT_EQ(rec.poses[0].first.utime, 1000000);  // SLAM_POSE carries the scan's utime
-  EXPECT_FLOAT_EQ(rec.poses[0].first.x, 0.1f);   // and the pose at the scan's end
+  EXPECT_FLOAT_EQ(rec.poses[0].first.pose.x, 0.1f);   // and the pose at the scan's end
   EXPECT_EQ(rec.poses[0].second, 13);            // emitted at the triggering input's event time
   ASSERT_EQ(rec.maps.size(), 1u);
   EXPECT_EQ(rec.maps[0].first.utime, 1000000);
@@ -80,12 +78,12 @@ TEST(SlamSystem, TheOdometryPastAScansEndReleasesItsPose) {
     Recorder rec;
     SlamSystem s(p, rec.outputs());
     auto odom = [&](int64_t t, int64_t event) {
-      odometry_t o{};
+      TimedPose o{};
       o.utime = t;
       s.on_odometry(o, event);
     };
     odom(1000000, 10);
-    s.on_lidar(scan_msg(1000000, 200000), 11);
+    s.on_scan(scan_msg(1000000, 200000), 11);
     odom(1100000, 12);
     EXPECT_TRUE(rec.poses.empty()) << "the scan's end (t = 1.2 s) is not covered yet";
     odom(1200000, 13);
@@ -102,7 +100,7 @@ TEST(SlamSystem, MapEveryNScansAndAFinalMap) {
   SlamSystem s(p, rec.outputs());
   for (int k = 0; k < 7; ++k) {
     s.on_pose(pose_msg(k * 200000), k);
-    s.on_lidar(scan_msg(k * 200000, 190000), k);
+    s.on_scan(scan_msg(k * 200000, 190000), k);
   }
   s.on_pose(pose_msg(7 * 200000), 99);
   EXPECT_EQ(s.stats().scans_processed, 7);
@@ -118,8 +116,8 @@ TEST(SlamSystem, FinishFlushesScansWithinTheToleranceAndDropsOthers) {
   Recorder rec;
   SlamSystem s(SlamParams{}, rec.outputs());
   s.on_pose(pose_msg(0), 0);
-  s.on_lidar(scan_msg(0, 200000), 1);           // end 0.2 s past the last pose: within 0.25 s
-  s.on_lidar(scan_msg(5000000, 200000), 2);     // 5 s later: no pose near it
+  s.on_scan(scan_msg(0, 200000), 1);           // end 0.2 s past the last pose: within 0.25 s
+  s.on_scan(scan_msg(5000000, 200000), 2);     // 5 s later: no pose near it
   s.finish(3);
   EXPECT_EQ(s.stats().scans_processed, 1);
   EXPECT_EQ(s.stats().scans_without_pose, 1);
@@ -131,7 +129,7 @@ TEST(SlamSystem, PosesOnAnotherClockAreReportedOnce) {
   SlamSystem s(SlamParams{}, rec.outputs());
   for (int k = 0; k < 5; ++k) {
     s.on_pose(pose_msg(900000000000 + k * 200000), k);
-    s.on_lidar(scan_msg(k * 200000, 190000), k);
+    s.on_scan(scan_msg(k * 200000, 190000), k);
   }
   EXPECT_EQ(s.stats().scans_processed, 0);
   EXPECT_EQ(s.stats().scans_without_pose, 5);
@@ -141,9 +139,9 @@ TEST(SlamSystem, PosesOnAnotherClockAreReportedOnce) {
 TEST(SlamSystem, BadScansAndOutOfOrderPosesAreCounted) {
   Recorder rec;
   SlamSystem s(SlamParams{}, rec.outputs());
-  lidar_t bad = scan_msg(0, 1000);
+  ScanMessage bad = scan_msg(0, 1000);
   bad.num_ranges = 3;  // does not match the arrays
-  s.on_lidar(bad, 0);
+  s.on_scan(bad, 0);
   EXPECT_EQ(s.stats().scans_rejected, 1);
   s.on_pose(pose_msg(10), 0);
   s.on_pose(pose_msg(5), 0);
@@ -153,11 +151,11 @@ TEST(SlamSystem, BadScansAndOutOfOrderPosesAreCounted) {
 TEST(SlamSystem, ScansStampedAtOnceAreSpreadOverTheMeasuredPeriod) {
   Recorder rec;
   SlamSystem s(SlamParams{}, rec.outputs());
-  s.on_lidar(scan_msg(0, 100), 0);        // first scan: the default period
+  s.on_scan(scan_msg(0, 100), 0);        // first scan: the default period
   EXPECT_DOUBLE_EQ(s.stats().last_scan_period_s, 0.2);
-  s.on_lidar(scan_msg(75000, 100), 0);    // 13 Hz robot
+  s.on_scan(scan_msg(75000, 100), 0);    // 13 Hz robot
   EXPECT_DOUBLE_EQ(s.stats().last_scan_period_s, 0.075);
-  s.on_lidar(scan_msg(2000000, 100), 0);  // a gap: back to the default
+  s.on_scan(scan_msg(2000000, 100), 0);  // a gap: back to the default
   EXPECT_DOUBLE_EQ(s.stats().last_scan_period_s, 0.2);
 }
 
@@ -166,13 +164,13 @@ TEST(SlamSystem, AbsurdScanStampsDoNotOverflowThePeriod) {
   // traps it); the gap is just not a scan period, and the next normal step is measured again.
   Recorder rec;
   SlamSystem s(SlamParams{}, rec.outputs());
-  s.on_lidar(scan_msg(-5000000000000000000LL, 100), 0);
-  s.on_lidar(scan_msg(5000000000000000000LL, 100), 0);
-  s.on_lidar(scan_msg(-5000000000000000000LL, 100), 0);  // and backwards
+  s.on_scan(scan_msg(-5000000000000000000LL, 100), 0);
+  s.on_scan(scan_msg(5000000000000000000LL, 100), 0);
+  s.on_scan(scan_msg(-5000000000000000000LL, 100), 0);  // and backwards
   EXPECT_EQ(s.stats().scans_received, 3);
-  s.on_lidar(scan_msg(1000000, 100), 0);  // from an absurd stamp: a gap, the default period
+  s.on_scan(scan_msg(1000000, 100), 0);  // from an absurd stamp: a gap, the default period
   EXPECT_DOUBLE_EQ(s.stats().last_scan_period_s, 0.2);
-  s.on_lidar(scan_msg(1075000, 100), 0);
+  s.on_scan(scan_msg(1075000, 100), 0);
   EXPECT_DOUBLE_EQ(s.stats().last_scan_period_s, 0.075);
 }
 
@@ -243,10 +241,10 @@ TEST(SlamSystem, StampOutliersAreCountedAndLaterMessagesGoOn) {
     s.on_pose(pose_msg(t), t);
     if (k == 4) {
       s.on_pose(pose_msg(int64_t{1} << 62, 5.0f), t);
-      s.on_lidar(scan_msg(int64_t{1} << 62, 190000), t);
-      s.on_lidar(scan_msg(t0 - 3'600'000'000, 190000), t);
+      s.on_scan(scan_msg(int64_t{1} << 62, 190000), t);
+      s.on_scan(scan_msg(t0 - 3'600'000'000, 190000), t);
     }
-    s.on_lidar(scan_msg(t, 190000), t);
+    s.on_scan(scan_msg(t, 190000), t);
   }
   s.on_pose(pose_msg(t0 + 10 * 200000), t0 + 10 * 200000);
   EXPECT_EQ(s.stats().scans_processed, 10);
@@ -264,7 +262,7 @@ TEST(SlamSystem, ARestartedStreamIsFollowed) {
   for (int pass = 0; pass < 2; ++pass) {  // the same stamps twice: a replayed log
     for (int k = 0; k < 40; ++k, ev += 200000) {  // 8 s: further back than a late message
       s.on_pose(pose_msg(t0 + k * 200000), ev);
-      s.on_lidar(scan_msg(t0 + k * 200000, 190000), ev);
+      s.on_scan(scan_msg(t0 + k * 200000, 190000), ev);
     }
   }
   EXPECT_EQ(s.stats().stream_restarts, 2);  // the pose stream and the scan stream
@@ -280,8 +278,8 @@ TEST(SlamSystem, DroppedScansStillMeasureTheScanPeriod) {
   for (int k = 0; k < 10; ++k) {
     const int64_t t = t0 + k * 200000;
     s.on_pose(pose_msg(t), t);
-    lidar_t m = scan_msg(t, 0);  // stamped at once
-    if (k % 2 == 1) s.on_lidar_dropped(m, t); else s.on_lidar(m, t);
+    ScanMessage m = scan_msg(t, 0);  // stamped at once
+    if (k % 2 == 1) s.on_scan_dropped(m.utime, t); else s.on_scan(m, t);
   }
   EXPECT_EQ(s.stats().scans_dropped_busy, 5);
   EXPECT_NEAR(s.stats().last_scan_period_s, 0.2, 1e-9);
@@ -296,9 +294,9 @@ TEST(SlamSystem, ScansWithoutReturnsFollowOdometry) {
   SlamSystem s(p, rec.outputs());
   const int64_t t0 = 1'700'000'000'000'000;
   auto odom = [&](int64_t t, double x) {
-    odometry_t o{};
+    TimedPose o{};
     o.utime = t;
-    o.x = static_cast<float>(x);
+    o.pose.x = static_cast<float>(x);
     s.on_odometry(o, t);
   };
   for (int k = 0; k <= 40; ++k) {
@@ -306,27 +304,27 @@ TEST(SlamSystem, ScansWithoutReturnsFollowOdometry) {
     const double x = 0.05 * k;  // 0.25 m/s along x
     for (int j = 0; j < 10; ++j) odom(t + j * 20000, x + 0.005 * j);
     const float r = k < 5 ? 1.0f : std::numeric_limits<float>::quiet_NaN();
-    s.on_lidar(scan_msg(t, 190000, 36, r), t);
+    s.on_scan(scan_msg(t, 190000, 36, r), t);
   }
   ASSERT_GE(rec.poses.size(), 35u);
   EXPECT_GE(s.stats().scans_without_returns, 30);
   // From the first scan without returns to the last, the pose moves as odometry did (a ring of walls 1 m
   // around the start is all the scans with returns saw, so only the motion is compared).
-  const pose_xyt_t* first = nullptr;
+  const TimedPose* first = nullptr;
   for (const auto& p : rec.poses)
     if (p.first.utime == t0 + 5 * 200000) first = &p.first;
   ASSERT_NE(first, nullptr);
-  const pose_xyt_t& last = rec.poses.back().first;
+  const TimedPose& last = rec.poses.back().first;
   const double odometry_moved = 0.05 * static_cast<double>(last.utime - first->utime) / 200000;
   EXPECT_GT(odometry_moved, 1.0);
-  EXPECT_NEAR(last.x - first->x, odometry_moved, 0.03) << "the pose froze";
-  EXPECT_NEAR(last.y - first->y, 0.0, 0.03);
+  EXPECT_NEAR(last.pose.x - first->pose.x, odometry_moved, 0.03) << "the pose froze";
+  EXPECT_NEAR(last.pose.y - first->pose.y, 0.0, 0.03);
 }
 
 namespace {
 // A scan from (x, 0, 0) in a 4 m x 4 m square room centred on the origin, n beams over [t, t + span].
-lidar_t room_scan(int64_t t, int64_t span, double x, int n = 90) {
-  lidar_t m = scan_msg(t, span, n);
+ScanMessage room_scan(int64_t t, int64_t span, double x, int n = 90) {
+  ScanMessage m = scan_msg(t, span, n);
   for (int i = 0; i < n; ++i) {
     const double a = -m.thetas[i];  // the beam points along pose.theta - theta
     const double dx = std::cos(a), dy = std::sin(a);
@@ -345,12 +343,12 @@ void drive_room(SlamSystem& s, int64_t t0, int scans, double odometry_scale) {
   for (int k = 0; k < scans; ++k) {
     const int64_t t = t0 + k * 200000;
     for (int j = 0; j < 10; ++j) {
-      odometry_t m{};
+      TimedPose m{};
       m.utime = t + j * 20000;
-      m.x = static_cast<float>(odometry_scale * 0.05 * k);
+      m.pose.x = static_cast<float>(odometry_scale * 0.05 * k);
       s.on_odometry(m, m.utime);
     }
-    s.on_lidar(room_scan(t, 190000, 0.05 * k), t);
+    s.on_scan(room_scan(t, 190000, 0.05 * k), t);
   }
 }
 }  // namespace
@@ -363,7 +361,7 @@ TEST(SlamSystem, ScanMatchFrontEndPublishesItsEstimatesAndTheOptimisedTrajectory
   Recorder rec;
   int particles = 0;
   SlamOutputs o = rec.outputs();
-  o.particles = [&](const particles_t&, int64_t) { ++particles; };
+  o.particles = [&](const std::vector<Particle>&, int64_t, int64_t) { ++particles; };
   SlamSystem s(p, o);
   EXPECT_TRUE(s.loop_closure_ran());
   const int64_t t0 = 1'700'000'000'000'000;
@@ -420,12 +418,12 @@ TEST(SlamSystem, AStationaryRobotIsSaidOnce) {
   for (int k = 0; k < 10; ++k) {
     const int64_t t = t0 + k * 200000;
     for (int j = 0; j < 10; ++j) {
-      odometry_t m{};
+      TimedPose m{};
       m.utime = t + j * 20000;
-      m.x = 0.001f * static_cast<float>(j % 2);  // jitter, no motion
+      m.pose.x = 0.001f * static_cast<float>(j % 2);  // jitter, no motion
       s.on_odometry(m, m.utime);
     }
-    s.on_lidar(room_scan(t, 190000, 0.0), t);
+    s.on_scan(room_scan(t, 190000, 0.0), t);
   }
   EXPECT_TRUE(s.stationary());
   EXPECT_EQ(s.stats().scans_mapped, 1);
@@ -441,12 +439,12 @@ TEST(SlamSystem, AStationaryRobotIsSaidOnce) {
   for (int k = 0; k < 10; ++k) {
     const int64_t t = t0 + k * 200000;
     for (int j = 0; j < 10; ++j) {
-      odometry_t m{};
+      TimedPose m{};
       m.utime = t + j * 20000;
-      m.x = static_cast<float>(0.05 * k + 0.005 * j);
+      m.pose.x = static_cast<float>(0.05 * k + 0.005 * j);
       moving.on_odometry(m, m.utime);
     }
-    moving.on_lidar(room_scan(t, 190000, 0.05 * k), t);
+    moving.on_scan(room_scan(t, 190000, 0.05 * k), t);
   }
   moving.finish(t0 + 2000000);
   EXPECT_FALSE(moving.stationary());
@@ -505,13 +503,13 @@ int misplaced_wall_cells(int64_t span_us) {
     for (int j = 3; j >= 0; --j)
       s.on_pose(pose_msg(t - j * 1000, 0.0f, 0.0f, static_cast<float>(wrap_angle(heading(t - j * period / 4)))), t);
     const int64_t scan_t = t - 1500, measured_t = t - 3 * period / 8;
-    lidar_t m = scan_msg(scan_t, span_us, n);
+    ScanMessage m = scan_msg(scan_t, span_us, n);
     for (int i = 0; i < n; ++i) {
       m.thetas[i] = static_cast<float>(-0.5 * kPi + kPi * i / (n - 1));
       const double dir = heading(measured_t + (m.times[i] - scan_t)) - m.thetas[i];  // along pose.theta - theta
       m.ranges[i] = static_cast<float>(2.0 / std::max(std::fabs(std::cos(dir)), std::fabs(std::sin(dir))));
     }
-    s.on_lidar(m, t);
+    s.on_scan(m, t);
   }
   s.finish(t0 + 13 * period);
   EXPECT_GE(s.stats().scans_mapped, 12);

@@ -1,0 +1,73 @@
+// Full SLAM with the particle filter: the first scan makes the map at the initial pose, a robot that has
+// not moved maps nothing new, and a drive through the room stays on the walls it mapped.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "common/angles.hpp"
+#include "slam/filter_slam.hpp"
+#include "slam/mcl_test_world.hpp"
+
+using namespace botlab;
+
+namespace {
+SlamParams slam_params() {
+  SlamParams p;
+  p.mode = SlamMode::kFullSlam;
+  p.pf.num_particles = 100;
+  p.pf.seed = 5;
+  p.initial_pose = mcltest::truth_at(0.0);  // the map frame is the room's
+  return p;
+}
+}  // namespace
+
+TEST(FilterSlam, TheFirstScanIsMappedAtTheInitialPoseAndAStillRobotMapsNothingMore) {
+  const auto boxes = mcltest::room();
+  const SlamParams p = slam_params();
+  FilterSlam slam(p);
+  std::mt19937 rng(3);
+  const auto still = [](double) { return mcltest::truth_at(0.0); };
+  const LaserScan first = mcltest::simulate_scan(boxes, still, 0.0, {}, rng);
+  const EstimatorStep s1 = slam.add_scan(first, Pose2D{}, Pose2D{});
+  EXPECT_TRUE(s1.map_changed);
+  EXPECT_EQ(s1.pose.x, p.initial_pose.x);
+  EXPECT_EQ(s1.pose.theta, p.initial_pose.theta);
+  EXPECT_EQ(s1.quality, nullptr) << "nothing to weight against before the first map";
+  // The box east of the start (x = 3.0 .. 3.3 at its y) is mapped.
+  const GridGeometry& g = slam.map().geometry();
+  int occupied = 0;
+  for (double x = 2.9; x <= 3.1; x += 0.05) {
+    const CellIndex c = g.world_to_cell(x, p.initial_pose.y);
+    occupied += g.contains(c) && slam.map()(c.x, c.y) > 0;
+  }
+  EXPECT_GT(occupied, 0);
+  const LaserScan second = mcltest::simulate_scan(boxes, still, 0.2, {}, rng);
+  const EstimatorStep s2 = slam.add_scan(second, Pose2D{}, Pose2D{});
+  EXPECT_FALSE(s2.map_changed) << "no motion since the mapped scan";
+  EXPECT_LT(distance(s2.pose, p.initial_pose), 0.02);
+  EXPECT_TRUE(slam.optimized_trajectory({{1, s1.pose}, {2, s2.pose}}).empty()) << "no loop closure";
+}
+
+TEST(FilterSlam, ADriveStaysOnTheWallsItMapped) {
+  const auto boxes = mcltest::room();
+  FilterSlam slam(slam_params());
+  mcltest::Odometry odometry(11);
+  std::mt19937 rng(3);
+  const double period = 0.2;
+  int mapped = 0;
+  Pose2D estimate;
+  for (int k = 0; k < 50; ++k) {  // 10 s, about 2.5 m along the loop
+    const double t0 = period * k;
+    const LaserScan scan = mcltest::simulate_scan(boxes, mcltest::truth_at, t0, {}, rng);
+    const Pose2D start = odometry.at(mcltest::truth_at, t0), end = odometry.at(mcltest::truth_at, t0 + period);
+    const EstimatorStep step = slam.add_scan(scan, start, end);
+    mapped += step.map_changed ? 1 : 0;
+    estimate = step.pose;
+  }
+  EXPECT_GT(mapped, 40);  // the robot moves more than slam_map_min_* every scan
+  const Pose2D truth = mcltest::truth_at(50 * period);
+  EXPECT_LT(distance(estimate, truth), 0.1);
+  EXPECT_LT(std::fabs(angle_diff(estimate.theta, truth.theta)), 0.05);
+  ASSERT_NE(slam.particles(), nullptr);
+  EXPECT_EQ(slam.particles()->size(), 100u);  // full SLAM keeps its particle count (no KLD sampling)
+}
