@@ -253,14 +253,17 @@ TEST(ReliabilityLivePlanner, APoseFromTheFarFutureIsNotPlannedFrom) {
     std::lock_guard<std::mutex> lock(mu);
     return paths.size();
   };
-  // The map and the real pose (0.5, 0.5) until the planner is up (it plans nothing without a goal).
-  for (int i = 0; i < 30; ++i) {
+  // The map and the real pose (0.5, 0.5) until the planner is up (it plans nothing without a goal); a
+  // loaded machine (the sanitizer build) may take seconds to start it, so this waits on its line, not a count.
+  const auto up = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  for (int i = 0; std::chrono::steady_clock::now() < up; ++i) {
     lcm.publish("SLAM_MAP", &map);
     const pose_xyt_t p = pose_msg(stamp(), 0.5, 0.5);
     lcm.publish("SLAM_POSE", &p);
     lcm.handleTimeout(100);
     if (read_file(log).find("Ctrl-C to stop") != std::string::npos && i >= 3) break;
   }
+  ASSERT_NE(read_file(log).find("Ctrl-C to stop"), std::string::npos) << "the planner did not start\n" << read_file(log);
   // A pose stamped 2^62 us at (3, 1.5), then at once a goal: the path must start at the real pose.
   const pose_xyt_t fake = pose_msg(int64_t{1} << 62, 3.0, 1.5);
   lcm.publish("SLAM_POSE", &fake);
