@@ -1,8 +1,9 @@
 #pragma once
 // THE distance field: for every cell, the Euclidean distance in metres from its centre to the centre of
 // the nearest occupied cell (log-odds above a threshold), by an exact distance transform (OpenCV's
-// DIST_MASK_PRECISE); with DistanceFieldParams::inside, inside the obstacles to the nearest free cell;
-// with DistanceFieldParams::nearest, also which obstacle is the nearest to each cell. The likelihood-field
+// DIST_MASK_PRECISE; with `nearest` an integer one giving the same floats); with
+// DistanceFieldParams::inside, inside the obstacles to the nearest free cell; with
+// DistanceFieldParams::nearest, also which obstacle is the nearest to each cell. The likelihood-field
 // sensor model (Probabilistic Robotics 6.4), the planner's obstacle distance grid and the scan matcher's
 // surface elements all read it. Compute it only when the map changes.
 #include <vector>
@@ -32,6 +33,10 @@ class DistanceField {
   // the obstacles); without it the sites are the cell centres.
   DistanceField(const OccupancyGrid& grid, const DistanceFieldParams& params = {},
                 const std::vector<float>* site_xy = nullptr);
+  // The same with the sites given only for the obstacles: x and y of the i-th obstacle cell in raster
+  // order (row by row) at 2 i, 2 i + 1 (no per-cell array to fill when the obstacles are few).
+  static DistanceField with_obstacle_sites(const OccupancyGrid& grid, const DistanceFieldParams& params,
+                                           const std::vector<float>& obstacle_site_xy);
 
   const GridGeometry& geometry() const { return geometry_; }
   float operator()(int x, int y) const { return dist_[geometry_.index(x, y)]; }
@@ -46,6 +51,8 @@ class DistanceField {
   int nearest_obstacle(std::size_t i) const { return nearest_.empty() ? -1 : nearest_[i]; }
 
  private:
+  void init(const OccupancyGrid& grid, const DistanceFieldParams& params, const std::vector<float>* site_xy,
+            const std::vector<float>* obstacle_site_xy);
   GridGeometry geometry_;
   std::vector<float> dist_;
   std::vector<int> nearest_;

@@ -5,7 +5,10 @@
 //  1. a correlative search (Olson, "Real-time correlative scan matching", ICRA 2009): every candidate
 //     of a window in x, y, theta at coarse steps is scored by the sum of the likelihoods at the scan's
 //     end points; the points are rotated once per theta (a precomputed table) and shifted by whole
-//     cells per x, y, so a candidate costs one table lookup per point and allocates nothing;
+//     cells per x, y, so a candidate costs one table lookup per point and allocates nothing; blocks
+//     of candidates are bounded first by a max-pooled copy of the grid and visited best bound first,
+//     so blocks that cannot beat the best so far are skipped (branch and bound: the same best as the
+//     exhaustive search, ties going to the same candidate);
 //  2. a local refinement by Gauss-Newton, point to line (Censi, "An ICP variant using a point-to-line
 //     metric", ICRA 2008) with the correspondences looked up in the grid: every obstacle cell keeps the
 //     mean of the points that fell in it (sub-cell, not its centre) and the normal of the points of its
@@ -52,6 +55,15 @@ class MatchGrid {
   bool empty() const { return geo_.num_cells() == 0; }
   float likelihood_at_index(std::size_t i) const { return like_[i]; }
   float likelihood_or_zero(int x, int y) const { return geo_.contains(x, y) ? like_[geo_.index(x, y)] : 0.0f; }
+  // The largest likelihood_or_zero over the k x k cells from (x, y) up, k = kPoolCells[level]: bounds
+  // for the search's branch and bound.
+  static constexpr int kPoolCells[2] = {4, 16};
+  float pooled_likelihood_or_zero(int level, int x, int y) const {
+    const Pool& p = pool_[level];
+    const int px = x + kPoolCells[level] - 1, py = y + kPoolCells[level] - 1;
+    return px >= 0 && py >= 0 && px < p.width && py < p.height ? p.max[static_cast<std::size_t>(py) * p.width + px]
+                                                                : 0.0f;
+  }
   // The surface element of an obstacle cell: the mean of its points and, when the points of its 3 x 3
   // cells form a line, that line's unit normal (else line = false: match it point to point).
   struct Surfel {
@@ -68,10 +80,22 @@ class MatchGrid {
   float max_distance() const { return max_distance_; }
 
  private:
-  // `sums` per cell: count, sum x, sum y, sum xx, sum xy, sum yy of its points (count 0: free).
-  void build(const OccupancyGrid& occ, const std::vector<double>& sums, const MatchGridParams& params);
+  // Per cell with points: count, sum x, sum y, sum xx, sum xy, sum yy of its points.
+  struct CellMoments {
+    double m[6] = {0, 0, 0, 0, 0, 0};
+  };
+  // `slot` per cell: its entry in `sums`, -1 for a cell without points (free).
+  void build(const OccupancyGrid& occ, const std::vector<int>& slot, const std::vector<CellMoments>& sums,
+             const MatchGridParams& params);
+  void build_pools();
   GridGeometry geo_;
   std::vector<float> like_;
+  // pooled_likelihood_or_zero for window corners from (-k + 1, -k + 1) to the far corner, row by row.
+  struct Pool {
+    std::vector<float> max;
+    int width = 0, height = 0;
+  };
+  Pool pool_[2];
   std::vector<Surfel> surfels_;
   std::vector<int> nearest_;  // per cell, the index in surfels_ of the nearest obstacle cell, -1 none
   float max_distance_ = 1.0f;
@@ -128,6 +152,14 @@ class ScanMatcher {
   std::vector<float> rotated_;   // scratch: per theta, the rotated points in grid-cell units
   std::vector<int> cells_;       // scratch: per theta and point, the flat cell offset at the centre shift
   std::vector<double> prior_xy_, prior_theta_;  // scratch: separable prior factors per shift and theta
+  struct Block {
+    double bound;     // no candidate of the block scores above this
+    int t, ix0, iy0;  // its theta and first x, y shift (search steps)
+  };
+  // The bound of the block of `size` x `size` shifts from (ix0, iy0) at theta t, by pool `level`.
+  Block bound_block(const MatchGrid& grid, int level, int t, int ix0, int iy0, int size, int nxy, int nth,
+                    int step, std::size_t np) const;
+  std::vector<Block> blocks_, sub_blocks_;  // scratch
 };
 
 }  // namespace botlab
