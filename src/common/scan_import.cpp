@@ -72,15 +72,4 @@ bool scan_from_message(const ScanMessage& msg, const ScanImportParams& p, LaserS
   return true;
 }
 
-ScanMessage scan_message_from(const LaserScan& s) {
-  ScanMessage m;
-  m.utime = s.utime;
-  m.num_ranges = static_cast<int32_t>(s.size());
-  m.ranges = s.ranges;
-  m.thetas = s.thetas;
-  m.times = s.times;
-  m.intensities.assign(s.size(), 0.0f);
-  return m;
-}
-
 }  // namespace botlab

@@ -48,7 +48,4 @@ struct ScanImportParams {
 // times on another clock than utime are moved onto utime's (see max_clock_offset_s).
 bool scan_from_message(const ScanMessage& msg, const ScanImportParams& params, LaserScan* out, std::string* error);
 
-// The message a checked scan came from, as far as it is kept (zero intensities).
-ScanMessage scan_message_from(const LaserScan& scan);
-
 }  // namespace botlab
