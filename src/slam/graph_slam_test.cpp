@@ -119,25 +119,36 @@ TEST(GraphSlam, BeatsDriftingOdometryOnASyntheticLoop) {
   EXPECT_LT(e_slam.trans_mean_m, 0.05);
 }
 
+namespace {
+
+MappingParams growing_mapper() {
+  MappingParams mp;
+  mp.max_range_m = 15.0f;
+  mp.grow_block_m = 5.0;
+  return mp;
+}
+
+OccupancyGrid empty_map() {
+  GridGeometry g;
+  g.meters_per_cell = 0.05;
+  return OccupancyGrid(g);
+}
+
+}  // namespace
+
 TEST(ScanMatchSlam, PosesInTheMapFrameAndAMapRebuiltAtTheOptimisedGraph) {
   const auto w = world();
   std::mt19937 rng(11);
   std::vector<TimedPose> truth, odom;
   drive_loop(rng, &truth, &odom);
-  MappingParams mp;
-  mp.max_range_m = 15.0f;
-  mp.grow_block_m = 5.0;
   // The map frame is the truth's: the graph's first node at the true start pose.
-  ScanMatchSlam sm(GraphSlamParams{}, mp, truth[0].pose);
-  GridGeometry g;
-  g.meters_per_cell = 0.05;
-  OccupancyGrid map(g);
+  ScanMatchSlam sm(GraphSlamParams{}, growing_mapper(), truth[0].pose, empty_map());
   int optimized = 0, changed = 0;
   double max_err = 0;
   for (std::size_t i = 0; i < truth.size(); ++i) {
     MappingStats ms;
-    const ScanMatchSlamStep step = sm.add_scan(simulate(w, truth[i].pose, truth[i].utime, rng), odom[i].pose,
-                                               odom[i].pose, &map, &ms);
+    const ScanMatchSlamStep step =
+        sm.add_scan(simulate(w, truth[i].pose, truth[i].utime, rng), odom[i].pose, odom[i].pose, &ms);
     optimized += step.optimized;
     changed += step.map_changed;
     max_err = std::max(max_err, distance(step.pose, truth[i].pose));
@@ -145,10 +156,10 @@ TEST(ScanMatchSlam, PosesInTheMapFrameAndAMapRebuiltAtTheOptimisedGraph) {
   EXPECT_GT(changed, optimized);  // new nodes are mapped as they come
   EXPECT_LT(changed, static_cast<int>(truth.size()));  // but only node scans
   EXPECT_LT(max_err, 0.3);
-  // The final optimisation (a graph never optimised is optimised at the end) rebuilds the map.
-  const bool rebuilt_at_finish = sm.finish(&map);
-  EXPECT_TRUE(optimized > 0 || rebuilt_at_finish);
-  EXPECT_EQ(optimized + rebuilt_at_finish, sm.graph_slam().stats().optimizations);
+  // The final optimisation (a graph never optimised is optimised at the end) changes the map.
+  const bool changed_at_finish = sm.finish();
+  EXPECT_TRUE(optimized > 0 || changed_at_finish);
+  EXPECT_EQ(optimized + changed_at_finish, sm.graph_slam().stats().optimizations);
   const auto traj = sm.optimized_trajectory();
   ASSERT_EQ(traj.size(), truth.size());
   double sum = 0;
@@ -158,11 +169,46 @@ TEST(ScanMatchSlam, PosesInTheMapFrameAndAMapRebuiltAtTheOptimisedGraph) {
   }
   EXPECT_LT(sum / static_cast<double>(traj.size()), 0.1);
   // The east wall in the map frame, free space in front of it.
+  const OccupancyGrid& map = sm.map();
   const CellIndex c = map.geometry().world_to_cell(6.99, 0.0);
   int occupied = 0;
   for (int dx = -2; dx <= 2; ++dx) occupied += map.value_or_unknown(c.x + dx, c.y) > 0;
   EXPECT_GT(occupied, 0);
   EXPECT_LT(map.value_or_unknown(c.x - 10, c.y), 0);
+}
+
+TEST(ScanMatchSlam, TheMapIsTheSameWhenAskedForAfterEveryScanOrOnlyAtTheEnd) {
+  const auto w = world();
+  std::vector<TimedPose> truth, odom;
+  {
+    std::mt19937 rng(5);
+    drive_loop(rng, &truth, &odom);
+  }
+  // Two runs on the same scans: one reads the map after every scan (a live robot publishing it), the
+  // other only at the end (an offline run); the same scans, so the same graph.
+  GraphSlamParams gp;
+  gp.loop.optimize_every_closures = 1;  // optimisations often, each moving the nodes
+  ScanMatchSlam every(gp, growing_mapper(), truth[0].pose, empty_map());
+  ScanMatchSlam at_end(gp, growing_mapper(), truth[0].pose, empty_map());
+  std::mt19937 rng(17);
+  int optimized = 0, checked = 0;
+  for (std::size_t i = 0; i < truth.size(); ++i) {
+    const LaserScan scan = simulate(w, truth[i].pose, truth[i].utime, rng);
+    MappingStats ms;
+    optimized += every.add_scan(scan, odom[i].pose, odom[i].pose, &ms).optimized;
+    at_end.add_scan(scan, odom[i].pose, odom[i].pose, &ms);
+    const OccupancyGrid& m = every.map();
+    // Now and then the other is asked too, mid-run, after an optimisation and not.
+    if (i % 97 == 0) {
+      EXPECT_TRUE(at_end.map() == m) << "scan " << i;
+      ++checked;
+    }
+  }
+  every.finish();
+  at_end.finish();
+  EXPECT_GT(optimized, 1);  // the runs did rebuild between the checks
+  EXPECT_GT(checked, 2);
+  EXPECT_TRUE(at_end.map() == every.map());
 }
 
 TEST(GraphSlam, EndTrajectoryIsTheStartPoseMovedByTheScansOdometry) {

@@ -3,11 +3,11 @@
 namespace botlab {
 
 ScanMatchEstimator::ScanMatchEstimator(const SlamParams& params)
-    : slam_(params.graph, mapping_params_for(params), params.initial_pose), map_(initial_map(params)) {}
+    : slam_(params.graph, mapping_params_for(params), params.initial_pose, initial_map(params)) {}
 
 EstimatorStep ScanMatchEstimator::add_scan(const LaserScan& scan, const Pose2D& odom_start, const Pose2D& odom_end) {
   EstimatorStep step;
-  const ScanMatchSlamStep s = slam_.add_scan(scan, odom_start, odom_end, &map_, &step.mapping);
+  const ScanMatchSlamStep s = slam_.add_scan(scan, odom_start, odom_end, &step.mapping);
   step.pose = step.estimate = s.pose;
   step.map_changed = s.map_changed;
   const GraphSlamStats& g = slam_.graph_slam().stats();
@@ -20,7 +20,7 @@ EstimatorStep ScanMatchEstimator::add_scan(const LaserScan& scan, const Pose2D& 
 }
 
 bool ScanMatchEstimator::finish() {
-  if (!slam_.finish(&map_)) return false;
+  if (!slam_.finish()) return false;
   stats_.optimizations = slam_.graph_slam().stats().optimizations;
   return true;
 }
