@@ -71,6 +71,7 @@ slam:
   slam:
     map_min_trans_m: 0.02  # full SLAM maps a scan after this much motion, m (number)
     map_min_rot_rad: 0.02  # ... or this much rotation, rad (number)
+    scan_steps: false  # filter front end: the particles move by scan matching's motion against the recent scans (graph: keys) instead of odometry's (true/false)
     ml_estimate: true  # full SLAM: the estimate is the scan's most likely pose near the filter's (true/false)
   loop:
     enabled: false  # pose graph with loop closures; the map is rebuilt at the optimised poses (true/false)

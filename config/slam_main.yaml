@@ -41,6 +41,7 @@ particles_every_n_scans: 1  # publish SLAM_PARTICLES every n-th scan (0: never) 
 slam:
   map_min_trans_m: 0.02  # full SLAM maps a scan after this much motion, m (number)
   map_min_rot_rad: 0.02  # ... or this much rotation, rad (number)
+  scan_steps: false  # filter front end: the particles move by scan matching's motion against the recent scans (graph: keys) instead of odometry's (true/false)
   front_end: "filter"  # full SLAM's front end: 'filter' (the particle filter) or 'scan_match' (scan matching against a local map, with its pose graph, loop closure and the graph: keys) (one of: filter, scan_match)
 loop:
   enabled: false  # pose graph with loop closures; the map is rebuilt at the optimised poses (true/false)

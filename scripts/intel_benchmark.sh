@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The Intel Research Lab benchmark: imports ../shared/datasets/intel.orig.bag (raw odometry), runs
-# slam_main's full SLAM on it with its defaults (the particle-filter front end) and with the scan-matching
+# slam_main's full SLAM on it with its defaults (the particle-filter front end, at seeds 1-3, and at the same
+# seeds with the particles on scan matching's motion, slam.scan_steps=true) and with the scan-matching
 # front end (slam.front_end=scan_match, scored on its final optimised trajectory), each on one core, scores
 # them and the raw odometry with relations_error against intel.relations (Kuemmerle et al. 2009), and
 # prints them next to the published figures with the CPU time. SLAM_MAP and SLAM_PARTICLES are not
@@ -30,8 +31,15 @@ run() {  # run NAME [slam_main flags]: one core, CPU seconds to OUT/NAME/cpu_s
 }
 run filter
 run scan_match --set slam.front_end=scan_match
+# The filter is random: the defaults at two more seeds, and the particles on scan matching's motion
+# (slam.scan_steps=true) at the same three.
+run filter_seed2 --seed 2
+run filter_seed3 --seed 3
+for s in 1 2 3; do run "scan_steps_seed$s" --seed "$s" --set slam.scan_steps=true; done
 "$build/bin/relations_error" "$out/odometry.tum" "$rel" --json > "$out/odometry_relations.json"
-"$build/bin/relations_error" "$out/filter/trajectory.tum" "$rel" --json > "$out/filter_relations.json"
+for name in filter filter_seed2 filter_seed3 scan_steps_seed1 scan_steps_seed2 scan_steps_seed3; do
+  "$build/bin/relations_error" "$out/$name/trajectory.tum" "$rel" --json > "$out/${name}_relations.json"
+done
 "$build/bin/relations_error" "$out/scan_match/trajectory_optimized.tum" "$rel" --json > "$out/scan_match_relations.json"
 python3 - "$out" <<'PY'
 import json, sys
@@ -40,7 +48,10 @@ def j(name): return json.load(open("%s/%s" % (out, name)))
 def cpu(name): return float(open("%s/%s.cpu" % (out, name)).read().split()[-1])
 odo = j("odometry_relations.json")
 rows = [("raw odometry (this log)", odo, None, None)]
-for name, label in (("filter", "slam_main defaults (filter)"), ("scan_match", "slam_main scan_match")):
+for name, label in (("filter", "slam_main defaults (filter)"), ("scan_match", "slam_main scan_match"),
+                    ("filter_seed2", "defaults, --seed 2"), ("filter_seed3", "defaults, --seed 3"),
+                    ("scan_steps_seed1", "scan_steps=true, --seed 1"), ("scan_steps_seed2", "scan_steps=true, --seed 2"),
+                    ("scan_steps_seed3", "scan_steps=true, --seed 3")):
     s = j(name + "/summary.json")
     rows.append((label, j(name + "_relations.json"), cpu(name), 1e3 * cpu(name) / max(1, s["scans"])))
 print("Intel Research Lab, relations metric (Kuemmerle et al. 2009), %d relations (%d missing)"
@@ -53,6 +64,9 @@ for label, r, c, ms in rows:
 for label, tm, ts in (("scan matching (published)", 0.220, 0.296), ("GMapping RBPF (published)", 0.070, 0.083),
                       ("graph mapping (published)", 0.031, 0.026)):
     print("%-30s %7.3f +- %6.3f %18s" % (label, tm, ts, "-"))
+for prefix, label in (("defaults", "slam_main defaults"), ("scan_steps", "slam.scan_steps=true")):
+    e = sorted(r[1]["trans_mean_m"] for r in rows if r[0].startswith(prefix) or r[0].startswith("slam_main " + prefix))
+    print("%s at seeds 1-3: median %.3f m, worst %.3f m" % (label, e[1], e[-1]))
 f = rows[1][1]["trans_mean_m"]
 print("slam_main defaults: target <= 0.031 m %s (%.3f m); CPU target <= 38 s on one core %s (%.1f s)"
       % ("met" if f <= 0.031 else "NOT met", f, "met" if rows[1][2] <= 38 else "NOT met", rows[1][2]))

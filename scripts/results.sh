@@ -69,8 +69,7 @@ if [ -f "$shared/datasets/intel.orig.bag" ]; then
 fi
 if [ -f "$shared/datasets/intel-corrected.log.gz" ]; then
   say "corrected Intel with synthetic odometry noise (scripts/intel_noise_benchmark.sh)"
-  parts="1 2"
-  [ $quick = 0 ] && parts="1 2 3"
+  parts="1 2 3"
   INTEL_PARTS="$parts" BOTLAB_SHARED_DIR="$shared" bash scripts/intel_noise_benchmark.sh "$build" "$work/intel_noise" \
     >"$work/intel_noise.txt" 2>&1 || echo "FAILED" >>"$work/intel_noise.txt"
 fi
@@ -148,7 +147,7 @@ verbatim("Intel Research Lab (raw odometry), relations metric", f"{work}/intel.t
 if os.path.exists(f"{work}/intel.txt") and os.path.exists("docs/results_intel.png"):
     print("The map `slam_main` built with its defaults, and its trajectory (blue), drawn by `botgui --png`:\n")
     print("![Intel Research Lab: slam_main's map and trajectory](results_intel.png)\n")
-verbatim("Corrected Intel with synthetic odometry noise" + ("" if not quick else " (parts 1 and 2: `--quick`)"),
+verbatim("Corrected Intel with synthetic odometry noise",
          f"{work}/intel_noise.txt", f"Not run: no {shared}/datasets/intel-corrected.log.gz.")
 verbatim("Exploration, every world at seeds 1-5", f"{work}/explore_seeds.txt",
          "Not run: `--quick`." if quick else "Not run.")

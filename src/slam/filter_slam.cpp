@@ -17,6 +17,13 @@ ParticleFilterParams filter_params_for(const SlamParams& p) {
   f.action.wide_fraction = 0.0;
   return f;
 }
+
+// The step matcher: graph SLAM's front end alone (its graph is never optimised).
+GraphSlamParams step_matcher_params(const SlamParams& p) {
+  GraphSlamParams g = p.graph;
+  g.loop_closing = false;
+  return g;
+}
 }  // namespace
 
 FilterSlam::FilterSlam(const SlamParams& params)
@@ -28,14 +35,16 @@ FilterSlam::FilterSlam(const SlamParams& params)
   // The first pose defines the map frame: every particle starts exactly there.
   filter_.initialize_at(params_.initial_pose);
   for (std::size_t i = 0; i < filter_.particles().size(); ++i) filter_.set_particle_pose(i, params_.initial_pose);
+  if (params_.slam_scan_steps) step_matcher_ = std::make_unique<GraphSlam>(step_matcher_params(params_));
 }
 
 EstimatorStep FilterSlam::add_scan(const LaserScan& scan, const Pose2D& odom_start, const Pose2D& odom_end) {
+  const Pose2D* matched = step_matcher_ ? match_scan(scan, odom_start, odom_end) : nullptr;
   // The estimate replaces the end pose; the start pose keeps odometry's motion within the scan (the
   // moving laser scan), applied to the estimate.
   EstimatorStep step;
   bool map_it = false;
-  step.estimate = localize(scan, odom_start, odom_end, &map_it, &step.quality);
+  step.estimate = localize(scan, odom_start, odom_end, matched, &map_it, &step.quality);
   const Pose2D start = compose(step.estimate, relative(odom_end, odom_start));
   corrected_ = false;
   if (map_it && has_returns(scan)) {
@@ -46,6 +55,13 @@ EstimatorStep FilterSlam::add_scan(const LaserScan& scan, const Pose2D& odom_sta
   step.pose = corrected_ ? compose(pending_correction_, step.estimate) : step.estimate;
   if (params_.slam_loop_closure) record_trajectory_node(step.pose);
   return step;
+}
+
+const Pose2D* FilterSlam::match_scan(const LaserScan& scan, const Pose2D& odom_start, const Pose2D& odom_end) {
+  step_matcher_->add_scan(scan, odom_start, odom_end);
+  if (!step_matcher_->latest_end_pose(&matched_)) return nullptr;
+  ++stats_.scan_steps;
+  return &matched_;
 }
 
 void FilterSlam::record_trajectory_node(const Pose2D& pose) {
@@ -69,8 +85,8 @@ Pose2D FilterSlam::before_first_map(const LaserScan& scan, const Pose2D& odom_st
   return params_.initial_pose;
 }
 
-Pose2D FilterSlam::localize(const LaserScan& scan, const Pose2D& odom_start, const Pose2D& odom_end, bool* map_it,
-                            const FilterQuality** quality) {
+Pose2D FilterSlam::localize(const LaserScan& scan, const Pose2D& odom_start, const Pose2D& odom_end,
+                            const Pose2D* matched, bool* map_it, const FilterQuality** quality) {
   *map_it = false;
   if (!have_mapped_) return before_first_map(scan, odom_start, odom_end, map_it);
   if (filter_map_stale_) {
@@ -85,7 +101,7 @@ Pose2D FilterSlam::localize(const LaserScan& scan, const Pose2D& odom_start, con
   const LaserScan& scored = params_.slam_ignore_unmapped_beams ? gate_unmapped_beams(scan, odom_start, odom_end)
                                                                : scan;
   last_odom_end_ = odom_end;
-  Pose2D est = filter_.update(scored, odom_start, odom_end);
+  Pose2D est = filter_.update(scored, odom_start, odom_end, matched);
   if (params_.slam_ml_estimate) est = refine_estimate(est, odom_end);
   *quality = &filter_.quality();
   const Pose2D d = relative(last_mapped_pose_, est);

@@ -6,9 +6,12 @@
 // The estimate is the scan's most likely pose on the map near the filter's (slam_ml_estimate); beams
 // ending in unmapped space are scored as no-returns (slam_ignore_unmapped_beams). With
 // slam_loop_closure a pose graph (slam/loop_closer.hpp) closes loops; each optimisation moves the
-// particles by the newest node's correction and rebuilds the map from the mapped scans.
+// particles by the newest node's correction and rebuilds the map from the mapped scans. With
+// slam_scan_steps the particles move by scan matching's motion (SlamParams::slam_scan_steps).
+#include <memory>
 #include <vector>
 
+#include "slam/graph_slam.hpp"
 #include "slam/loop_closer.hpp"
 #include "slam/moving_laser_scan.hpp"
 #include "slam/slam_estimator.hpp"
@@ -31,8 +34,11 @@ class FilterSlam : public SlamEstimator {
 
  private:
   // The estimate at the scan's end; *map_it: add the scan to the map; *quality: the filter's update.
-  Pose2D localize(const LaserScan& scan, const Pose2D& odom_start, const Pose2D& odom_end, bool* map_it,
-                  const FilterQuality** quality);
+  // `matched`: match_scan()'s pose, or null.
+  Pose2D localize(const LaserScan& scan, const Pose2D& odom_start, const Pose2D& odom_end, const Pose2D* matched,
+                  bool* map_it, const FilterQuality** quality);
+  // slam_scan_steps: the scan's end pose in the step matcher's frame (the particles' odometry), or null.
+  const Pose2D* match_scan(const LaserScan& scan, const Pose2D& odom_start, const Pose2D& odom_end);
   // Before the first map: the pose the scan is mapped at (the initial pose, or odometry's prediction).
   Pose2D before_first_map(const LaserScan& scan, const Pose2D& odom_start, const Pose2D& odom_end, bool* map_it);
   Pose2D refine_estimate(const Pose2D& filter_estimate, const Pose2D& odom_end);
@@ -76,6 +82,9 @@ class FilterSlam : public SlamEstimator {
   std::vector<ScanRay> map_rays_;
   Pose2D pending_correction_;         // set by an optimisation during map_scan, applied in add_scan
   bool corrected_ = false;
+  // slam_scan_steps: the scan matcher (its own frame, never optimised) and its last pose.
+  std::unique_ptr<GraphSlam> step_matcher_;
+  Pose2D matched_;
 };
 
 }  // namespace botlab

@@ -1,5 +1,6 @@
 // Full SLAM with the particle filter: the first scan makes the map at the initial pose, a robot that has
-// not moved maps nothing new, and a drive through the room stays on the walls it mapped.
+// not moved maps nothing new, a drive through the room stays on the walls it mapped, and odometry that
+// misreads every step is followed by the scans.
 #include <gtest/gtest.h>
 
 #include <random>
@@ -70,4 +71,35 @@ TEST(FilterSlam, ADriveStaysOnTheWallsItMapped) {
   EXPECT_LT(std::fabs(angle_diff(estimate.theta, truth.theta)), 0.05);
   ASSERT_NE(slam.particles(), nullptr);
   EXPECT_EQ(slam.particles()->size(), 100u);  // full SLAM keeps its particle count (no KLD sampling)
+}
+
+namespace {
+// A drive through the room on odometry that misreads each step (reads trans_scale of the distance and
+// rot_scale of the turn), a scan every `period` s: the largest distance of an estimate from the truth.
+double error_on_misread_odometry(bool scan_steps, double trans_scale, double rot_scale, double period) {
+  const auto boxes = mcltest::room();
+  SlamParams p = slam_params();
+  p.slam_scan_steps = scan_steps;
+  FilterSlam slam(p);
+  mcltest::Odometry odometry(11, trans_scale, rot_scale, 0.0);
+  std::mt19937 rng(3);
+  const int n = static_cast<int>(10.0 / period);
+  double worst = 0;
+  for (int k = 0; k < n; ++k) {
+    const LaserScan scan = mcltest::simulate_scan(boxes, mcltest::truth_at, period * k, {}, rng);
+    const double t0 = 1e-6 * static_cast<double>(scan.start_utime()), t1 = 1e-6 * static_cast<double>(scan.end_utime());
+    const Pose2D start = odometry.at(mcltest::truth_at, t0), end = odometry.at(mcltest::truth_at, t1);
+    worst = std::max(worst, distance(slam.add_scan(scan, start, end).pose, mcltest::truth_at(t1)));
+  }
+  EXPECT_EQ(slam.stats().scan_steps, scan_steps ? n : 0);
+  return worst;
+}
+}  // namespace
+
+TEST(FilterSlam, OdometryThatMisreadsEveryStepIsFollowedByTheScans) {
+  // A scan a second, 25 cm apart, on wheels that read half of each step and half of each turn.
+  const double with_scans = error_on_misread_odometry(true, 0.5, 0.5, 1.0);
+  const double without = error_on_misread_odometry(false, 0.5, 0.5, 1.0);
+  EXPECT_LT(with_scans, 0.1);
+  EXPECT_LT(with_scans, 0.5 * without) << "without the matched steps: " << without;
 }

@@ -59,7 +59,8 @@ void low_variance_resample(const std::vector<double>& weights, int count, double
 }
 
 ParticleFilter::ParticleFilter(const ParticleFilterParams& params)
-    : params_(params), action_(params.action), sensor_(params.sensor), rng_(params.seed) {
+    : params_(params), action_(params.action), sensor_(params.sensor), rng_(params.seed),
+      motion_action_(params.action) {
   const KldSamplingParams& k = params_.kld;
   if (k.enabled && (k.min_particles < 1 || k.max_particles < k.min_particles))
     throw std::invalid_argument("KLD sampling needs 1 <= kld.min_particles <= kld.max_particles (got " +
@@ -170,20 +171,29 @@ Pose2D ParticleFilter::random_local_pose() {
   return p;
 }
 
-bool ParticleFilter::predict(const Pose2D& odom_end) {
-  if (!has_odom_ref_) {
+bool ParticleFilter::predict(const Pose2D& odom_end, const Pose2D* motion_end) {
+  const auto set_references = [&] {
     odom_ref_ = odom_end;
     has_odom_ref_ = true;
+    has_motion_ref_ = motion_end != nullptr;
+    if (motion_end) motion_ref_ = *motion_end;
+  };
+  if (!has_odom_ref_) {
+    set_references();
     return false;
   }
   // PR table 8.2 line 4: x_t ~ p(x_t | u_t, x_{t-1}), u_t = the odometry pair.
   const bool moved = action_.set_motion(odom_ref_, odom_end);
-  if (!moved) return false;  // motion below the thresholds keeps accumulating against odom_ref_
+  const bool other = motion_end && has_motion_ref_;
+  const bool other_moved = other && motion_action_.set_motion(motion_ref_, *motion_end);
+  // Motion below the thresholds keeps accumulating against the references.
+  if (!moved && !other_moved) return false;
+  const ActionModel& by = other ? motion_action_ : action_;
   for (Particle& p : particles_) {
     p.parent_pose = p.pose;
-    p.pose = action_.sample(p.pose, rng_);
+    p.pose = by.sample(p.pose, rng_);
   }
-  odom_ref_ = odom_end;
+  set_references();
   return true;
 }
 
@@ -346,10 +356,11 @@ void ParticleFilter::resample_if_needed() {
   quality_.injected = injected;
 }
 
-Pose2D ParticleFilter::update(const LaserScan& scan, const Pose2D& odom_start, const Pose2D& odom_end) {
+Pose2D ParticleFilter::update(const LaserScan& scan, const Pose2D& odom_start, const Pose2D& odom_end,
+                              const Pose2D* motion_end) {
   if (particles_.empty()) initialize_at({});
   const bool first = !weighted_since_init_;
-  const bool moved = predict(odom_end);
+  const bool moved = predict(odom_end, motion_end);
   if (!moved && !first && params_.skip_update_when_stationary) {
     quality_.updated = false;
     quality_.resampled = false;

@@ -161,11 +161,17 @@ class ParticleFilter {
 
   // One scan: predict, weight, estimate, resample. odom_start / odom_end: the odometry interpolated
   // at scan.start_utime() and scan.end_utime() (PoseBuffer::at). Returns the estimate at the end time.
-  Pose2D update(const LaserScan& scan, const Pose2D& odom_start, const Pose2D& odom_end);
+  // `motion_end`: the same pose in a second odometry that the particles move by instead (see predict()),
+  // or null.
+  Pose2D update(const LaserScan& scan, const Pose2D& odom_start, const Pose2D& odom_end,
+                const Pose2D* motion_end = nullptr);
 
   // The steps of update(), for callers that put something in between (e.g. SLAM scan matching).
-  // predict: returns whether the odometry moved (from the last update's odometry to odom_end).
-  bool predict(const Pose2D& odom_end);
+  // predict: returns whether the odometry moved (from the last update's odometry to odom_end). With a
+  // `motion_end` (another odometry's reading, e.g. scan matching's) that also had a reading at the last
+  // update, the particles move by that odometry's motion, with the action model's noise; odom_end still
+  // says whether the robot moved (either moving is motion) and is the next step's reference.
+  bool predict(const Pose2D& odom_end, const Pose2D* motion_end = nullptr);
   void weight(const LaserScan& scan, const Pose2D& odom_start, const Pose2D& odom_end);
   void resample_if_needed();
 
@@ -211,6 +217,9 @@ class ParticleFilter {
   GridGeometry free_geometry_;
   Pose2D odom_ref_;
   bool has_odom_ref_ = false;
+  ActionModel motion_action_;  // predict()'s second odometry, and its reading at odom_ref_
+  Pose2D motion_ref_;
+  bool has_motion_ref_ = false;
   bool weighted_since_init_ = false;
   bool fit_initialized_ = false;
   std::size_t best_ = 0;

@@ -173,6 +173,35 @@ TEST(ParticleFilter, WithoutObstaclesTheCloudFollowsOdometry) {
   for (const Particle& q : pf.particles()) EXPECT_NEAR(q.parent_pose.x, 0.0, 1e-12);
 }
 
+TEST(ParticleFilter, ParticlesMoveByTheSecondOdometryWhenItHasTwoReadings) {
+  ParticleFilterParams p;
+  p.num_particles = 200;
+  p.action.wide_fraction = 0.0;
+  p.init_sigma_xy_m = 0.0;
+  p.init_sigma_theta_rad = 0.0;
+  ParticleFilter pf(p);
+  pf.initialize_at({});
+  const auto mean_step = [&] {  // how far the particles moved in the last prediction
+    double sum = 0;
+    for (const Particle& q : pf.particles()) sum += distance(q.pose, q.parent_pose);
+    return sum / static_cast<double>(pf.particles().size());
+  };
+  // The second odometry has its own frame: only its motion between readings counts.
+  const Pose2D m0{10.0, -4.0, kPi / 2}, m1{10.0, -3.5, kPi / 2};  // 0.5 m forward
+  EXPECT_FALSE(pf.predict({}, &m0));  // the first readings are the references
+  EXPECT_TRUE(pf.predict({1.0, 0, 0}, &m1));  // the wheels say 1 m
+  EXPECT_NEAR(mean_step(), 0.5, 0.02);
+  // Without a second reading the odometry moves them; the next second reading is a new reference.
+  EXPECT_TRUE(pf.predict({2.0, 0, 0}));
+  EXPECT_NEAR(mean_step(), 1.0, 0.03);
+  const Pose2D m2{0.0, 0.0, 0.0}, m3{0.2, 0.0, 0.0};
+  EXPECT_TRUE(pf.predict({3.0, 0, 0}, &m2));
+  EXPECT_NEAR(mean_step(), 1.0, 0.03);
+  // Wheels that stood still while the second odometry moved: motion.
+  EXPECT_TRUE(pf.predict({3.0, 0, 0}, &m3));
+  EXPECT_NEAR(mean_step(), 0.2, 0.01);
+}
+
 TEST(ParticleFilter, TransformMovesTheWholeCloudRigidly) {
   // Full SLAM's loop closure moves the map frame: every particle and the estimate follow, and the cloud's
   // shape (the poses relative to each other) and the weights stay.

@@ -17,6 +17,9 @@ ParamSchema slam_param_schema(SlamParams* p) {
       .add("slam.map_min_trans_m", &p->slam_map_min_trans_m, "full SLAM maps a scan after this much motion, m",
            non_negative())
       .add("slam.map_min_rot_rad", &p->slam_map_min_rot_rad, "... or this much rotation, rad", non_negative())
+      .add("slam.scan_steps", &p->slam_scan_steps,
+           "filter front end: the particles move by scan matching's motion against the recent scans (graph: "
+           "keys) instead of odometry's")
       .add("loop.enabled", &p->slam_loop_closure, "pose graph with loop closures; the map is rebuilt at the "
            "optimised poses")
       .add("loop.live_correction", &p->slam_loop_live_correction,

@@ -121,6 +121,18 @@ struct SlamParams {
   double slam_ml_max_shift_m = 0.1;
   double slam_ml_max_shift_rad = 0.1;
 
+  // Full SLAM, filter front end: each scan is also matched against a rolling local map of the recent
+  // scans (graph SLAM's front end, slam/graph_slam.hpp, with loop closing off; its `graph:` keys), and the
+  // particles move by the matched motion from scan to scan, with the action model's noise, instead of the
+  // odometry's (ParticleFilter::predict's second odometry); the rest of the filter keeps the odometry.
+  // Odometry that misreads a step by more than the action model's noise (a wheel slip; a noisy
+  // odometer or scans far apart, as on building logs) leaves no particle near the truth, and the map
+  // built at the filter's estimate is bent for good; the matched motion does not drift with the wheels,
+  // and where the matcher finds no match it is the odometry's. Off by default: on the simulated worlds,
+  // whose odometry is good, exploration with it scored worse on some seeds, and the matcher costs more
+  // than the filter.
+  bool slam_scan_steps = false;
+
   // Full SLAM loop closure (slam/loop_closer.hpp, the back end graph SLAM uses too): a pose-graph node
   // per mapped scan that moved slam_node_min_* by odometry since the last node, at the filter's
   // estimate; consecutive edges from the filter's estimates (when it snaps onto old walls the snap goes into
