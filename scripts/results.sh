@@ -69,8 +69,7 @@ if [ -f "$shared/datasets/intel.orig.bag" ]; then
 fi
 if [ -f "$shared/datasets/intel-corrected.log.gz" ]; then
   say "corrected Intel with synthetic odometry noise (scripts/intel_noise_benchmark.sh)"
-  parts="1 2 3"
-  INTEL_PARTS="$parts" BOTLAB_SHARED_DIR="$shared" bash scripts/intel_noise_benchmark.sh "$build" "$work/intel_noise" \
+  BOTLAB_SHARED_DIR="$shared" bash scripts/intel_noise_benchmark.sh "$build" "$work/intel_noise" \
     >"$work/intel_noise.txt" 2>&1 || echo "FAILED" >>"$work/intel_noise.txt"
 fi
 if [ $quick = 0 ]; then

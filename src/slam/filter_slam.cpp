@@ -249,7 +249,7 @@ void FilterSlam::add_to_graph(const std::vector<ScanRay>& rays, const Pose2D& po
   last_node_odom_ = odom_end;
   ++stats_.graph_nodes;
   mapped_scans_.push_back({rays, n, Pose2D{}});
-  if (loop_.process_newest(true)) apply_optimization(pose);
+  if (loop_.process_newest()) apply_optimization(pose);
   stats_.loop_attempts = loop_.stats().loop_attempts;
   stats_.loop_closures = loop_.stats().loop_closures;
   stats_.optimizations = loop_.stats().optimizations;

@@ -98,7 +98,7 @@ void GraphSlam::add_scan(const LaserScan& scan, const Pose2D& odom_start, const 
         add_node(estimate, odom_end);
       }
       const int node = static_cast<int>(nodes_.size()) - 1;
-      if (params_.loop_closing) loop_.process_newest(true);  // (submaps are only for the loop search)
+      if (params_.loop_closing) loop_.process_newest();  // (submaps are only for the loop search)
       sync_loop_stats();
       rebuild_local_map();
       rec.node = node;

@@ -51,11 +51,11 @@ int LoopCloser::add_node(const Pose2D& estimate, const std::vector<Point2f>& poi
   return graph_.add_node(estimate);
 }
 
-bool LoopCloser::process_newest(bool search) {
+bool LoopCloser::process_newest() {
   const int node = static_cast<int>(graph_.size()) - 1;
   if (node < 0) return false;
   close_submap_if_full();
-  if (!search || node % std::max(1, params_.loop_every_nodes) != 0) return false;
+  if (node % std::max(1, params_.loop_every_nodes) != 0) return false;
   try_loop_closures(node);
   if (closures_since_opt_ < params_.optimize_every_closures) return false;
   optimize();

@@ -115,9 +115,8 @@ class LoopCloser {
   // An edge from the front end (consecutive nodes).
   void add_edge(const PoseGraphEdge& e) { graph_.add_edge(e); }
   // After the newest node and its edges were added: closes the current submap when it is full and,
-  // on every loop_every_nodes-th node when `search` is set, tries loop closures from it. True when
-  // the graph was optimised.
-  bool process_newest(bool search = true);
+  // on every loop_every_nodes-th node, tries loop closures from it. True when the graph was optimised.
+  bool process_newest();
   // A loop-closure candidate from elsewhere (a place recogniser, a test): `e.from` older than `e.to`,
   // both existing nodes, its measurement the pose of `to` in `from`'s frame. It goes through the same
   // validation as the loop closer's own matches (robust edge once accepted; optimised at finish()).
