@@ -63,7 +63,8 @@ void write_node(std::ostringstream& out, const KeyNode& node, int depth) {
       continue;
     }
     std::string value = ParamSchema::value_text(*c.entry);
-    if (std::holds_alternative<std::string*>(c.entry->field)) value = "\"" + value + "\"";
+    const bool text = !c.entry->choices.empty() || std::holds_alternative<std::string*>(c.entry->field);
+    if (text) value = "\"" + value + "\"";
     out << indent << c.name << ": " << value << "  # " << c.entry->doc << " (" << ParamSchema::type_name(*c.entry)
         << ")\n";
   }

@@ -138,10 +138,10 @@ std::string ParamSchema::set(const std::string& key, const std::string& text) {
     if (!parse_bool(text, &v)) return bad + "true or false";
     **b = v;
   } else {
-    std::string* s = std::get<std::string*>(e->field);
     if (!e->choices.empty() && std::find(e->choices.begin(), e->choices.end(), text) == e->choices.end())
       return bad + "one of: " + join(e->choices);
-    *s = text;
+    if (auto* named = std::get_if<NamedField>(&e->field)) named->put(text);
+    else *std::get<std::string*>(e->field) = text;
   }
   return "";
 }
@@ -186,6 +186,7 @@ std::string ParamSchema::value_text(const Entry& e) {
   if (auto* i = std::get_if<int*>(&e.field)) return std::to_string(**i);
   if (auto* l = std::get_if<int64_t*>(&e.field)) return std::to_string(**l);
   if (auto* b = std::get_if<bool*>(&e.field)) return **b ? "true" : "false";
+  if (auto* named = std::get_if<NamedField>(&e.field)) return named->get();
   return *std::get<std::string*>(e.field);
 }
 

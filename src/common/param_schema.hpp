@@ -3,8 +3,10 @@
 // and its valid range, beside the struct it describes (as Cartographer validates options beside the class).
 // The schema is format-free: common/config_file.hpp reads and writes it as YAML, and nothing here touches a file.
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <string>
+#include <utility>
 #include <variant>
 #include <vector>
 
@@ -22,7 +24,12 @@ inline ParamRange between(double lo, double hi) { return {lo, hi, false}; }
 
 class ParamSchema {
  public:
-  using Field = std::variant<double*, float*, int*, int64_t*, bool*, std::string*>;
+  // An enumeration field, written by name: reads the field's name and sets the field from a name in `choices`.
+  struct NamedField {
+    std::function<std::string()> get;
+    std::function<void(const std::string&)> put;
+  };
+  using Field = std::variant<double*, float*, int*, int64_t*, bool*, std::string*, NamedField>;
   struct Entry {
     std::string key;
     Field field;
@@ -39,6 +46,10 @@ class ParamSchema {
   ParamSchema& add(const std::string& key, bool* field, const std::string& doc);
   ParamSchema& add(const std::string& key, std::string* field, const std::string& doc,
                    std::vector<std::string> choices = {});
+  // Binds `key` to an enumeration field written by the names of its values (`names`: each value once).
+  template <class E>
+  ParamSchema& add_named(const std::string& key, E* field, const std::string& doc,
+                         std::vector<std::pair<std::string, E>> names);
   // Every entry of `other` under "prefix." (a nested struct's own schema).
   ParamSchema& add_all(const std::string& prefix, const ParamSchema& other);
 
@@ -58,5 +69,22 @@ class ParamSchema {
   ParamSchema& push(Entry e);
   std::vector<Entry> entries_;
 };
+
+template <class E>
+ParamSchema& ParamSchema::add_named(const std::string& key, E* field, const std::string& doc,
+                                   std::vector<std::pair<std::string, E>> names) {
+  std::vector<std::string> choices;
+  for (const auto& n : names) choices.push_back(n.first);
+  NamedField named{[field, names] {
+                     for (const auto& n : names)
+                       if (n.second == *field) return n.first;
+                     return std::string("?");
+                   },
+                   [field, names](const std::string& name) {
+                     for (const auto& n : names)
+                       if (n.first == name) *field = n.second;
+                   }};
+  return push({key, std::move(named), doc, {}, std::move(choices)});
+}
 
 }  // namespace botlab

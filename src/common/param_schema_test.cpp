@@ -52,6 +52,23 @@ TEST(ParamSchema, ErrorsNameTheKeyAndLeaveTheFieldAlone) {
   EXPECT_NE(s.set("gian", "1").find("unknown key"), std::string::npos);
 }
 
+enum class Gear { kLow, kHigh };
+
+TEST(ParamSchema, AnEnumerationIsSetAndWrittenByTheNamesOfItsValues) {
+  Gear gear = Gear::kLow;
+  ParamSchema s;
+  s.add_named("gear", &gear, "a gear", {{"low", Gear::kLow}, {"high", Gear::kHigh}});
+  EXPECT_EQ(ParamSchema::value_text(*s.find("gear")), "low");
+  EXPECT_EQ(ParamSchema::type_name(*s.find("gear")), "one of: low, high");
+  EXPECT_EQ(s.set("gear", "high"), "");
+  EXPECT_EQ(gear, Gear::kHigh);
+  EXPECT_EQ(ParamSchema::value_text(*s.find("gear")), "high");
+  const std::string err = s.set("gear", "reverse");
+  EXPECT_NE(err.find("'gear'"), std::string::npos) << err;
+  EXPECT_NE(err.find("low, high"), std::string::npos) << err;
+  EXPECT_EQ(gear, Gear::kHigh);
+}
+
 TEST(ParamSchema, ValueTextRoundTripsEveryDouble) {
   double v = 0.0;
   ParamSchema s;

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include <Eigen/Eigenvalues>
+
 #include "common/angles.hpp"
 #include "slam/scan_matcher.hpp"
 
@@ -110,20 +112,22 @@ Pose2D FilterSlam::localize(const LaserScan& scan, const Pose2D& odom_start, con
 }
 
 Pose2D FilterSlam::refine_estimate(const Pose2D& filter_estimate, const Pose2D& odom_end) {
-  // The filter's estimate (the weighted mean near the best particle) is replaced by the most likely
+  // The filter's estimate (the weighted mean near the best particle) is replaced by the most probable
   // pose of this scan on the map; a scan the filter did not weight keeps the last one, moved by the
   // odometry since (a stationary robot: the same pose; a scan without returns: the
   // pose follows odometry instead of freezing).
   Pose2D est = filter_estimate;
-  if (filter_.quality().updated) est = most_likely_pose(est);
-  else if (have_ml_estimate_) est = compose(ml_estimate_, relative(ml_odom_, odom_end));
+  // The prediction: the last estimate moved by odometry (the first: the filter's own).
+  const Pose2D prediction = have_ml_estimate_ ? compose(ml_estimate_, relative(ml_odom_, odom_end)) : filter_estimate;
+  if (filter_.quality().updated) est = most_likely_pose(est, prediction);
+  else if (have_ml_estimate_) est = prediction;
   ml_estimate_ = est;
   ml_odom_ = odom_end;
   have_ml_estimate_ = true;
   return est;
 }
 
-Pose2D FilterSlam::most_likely_pose(const Pose2D& start) {
+Pose2D FilterSlam::most_likely_pose(const Pose2D& start, const Pose2D& prediction) {
   // Pattern search (coordinate ascent with halving steps) on the filter's own sensor model, on the scan
   // it has just weighted, untempered. The weighted mean of a tempered cloud is the posterior's mean,
   // which sits off the most likely pose wherever the likelihood is lopsided (a corridor's end, a
@@ -150,14 +154,60 @@ Pose2D FilterSlam::most_likely_pose(const Pose2D& start) {
     step_xy *= 0.5;
     step_th *= 0.5;
   }
+  // Along the directions the scan does not fix, the climb is dropped and odometry's motion taken.
+  Pose2D odometry_shift{};
+  if (params_.slam_ml_min_information_ratio > 0.0) p = drop_degenerate(start, p, prediction, &odometry_shift);
   // A climb that wandered off the cloud found another basin, not a refinement: keep the filter's.
   if (distance(p, start) > params_.slam_ml_max_shift_m ||
       std::fabs(angle_diff(p.theta, start.theta)) > params_.slam_ml_max_shift_rad) {
     ++stats_.ml_rejected;
     return start;
   }
+  // The whole cloud moves by odometry's share, so it does not drift along the corridor either.
+  if (odometry_shift.x != 0.0 || odometry_shift.y != 0.0) {
+    filter_.transform_particles(odometry_shift);
+    p.x += odometry_shift.x;
+    p.y += odometry_shift.y;
+  }
   filter_.set_particle_pose(filter_.best_index(), p);
   return p;
+}
+
+Pose2D FilterSlam::drop_degenerate(const Pose2D& start, const Pose2D& climbed, const Pose2D& prediction,
+                                   Pose2D* odometry_shift) {
+  // Where the scan does not fix the position (along a featureless corridor the likelihood is flat), the
+  // climb slides wherever range noise tips it, scan after scan, and full SLAM maps every scan there. In
+  // such a direction the estimate takes odometry's motion instead (solution remapping, Zhang et al. 2016,
+  // "On degeneracy of optimization-based state estimation problems"). The directions are the
+  // eigenvectors of the position information (minus the log-likelihood's Hessian, central differences
+  // one sigma_hit apart at the filter's estimate); degenerate: information below
+  // slam_ml_min_information_ratio of the largest.
+  const SensorModel& sm = filter_.sensor_model();
+  const double h = sm.params().sigma_hit_m;
+  auto at = [&](double dx, double dy) { return sm.log_likelihood(Pose2D{start.x + dx, start.y + dy, start.theta}); };
+  const double l0 = at(0, 0);
+  Eigen::Matrix2d info;
+  info(0, 0) = -(at(h, 0) - 2 * l0 + at(-h, 0)) / (h * h);
+  info(1, 1) = -(at(0, h) - 2 * l0 + at(0, -h)) / (h * h);
+  info(0, 1) = info(1, 0) = -(at(h, h) - at(h, -h) - at(-h, h) + at(-h, -h)) / (4 * h * h);
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(info);
+  const Eigen::Vector2d lambda = eig.eigenvalues();  // ascending
+  *odometry_shift = Pose2D{};
+  if (!(lambda(1) > 0.0)) return climbed;
+  const Eigen::Vector2d climb(climbed.x - start.x, climbed.y - start.y);
+  const Eigen::Vector2d odom(prediction.x - start.x, prediction.y - start.y);
+  Eigen::Vector2d kept = Eigen::Vector2d::Zero(), shift = Eigen::Vector2d::Zero();
+  for (int i = 0; i < 2; ++i) {
+    const Eigen::Vector2d v = eig.eigenvectors().col(i);
+    if (lambda(i) >= params_.slam_ml_min_information_ratio * lambda(1)) {
+      kept += v * v.dot(climb);
+    } else {
+      shift += v * v.dot(odom);
+      ++stats_.ml_degenerate;
+    }
+  }
+  *odometry_shift = Pose2D{shift.x(), shift.y(), 0.0};
+  return Pose2D{start.x + kept.x(), start.y + kept.y(), climbed.theta};
 }
 
 const LaserScan& FilterSlam::gate_unmapped_beams(const LaserScan& scan, const Pose2D& odom_start,

@@ -42,7 +42,12 @@ class FilterSlam : public SlamEstimator {
   // Before the first map: the pose the scan is mapped at (the initial pose, or odometry's prediction).
   Pose2D before_first_map(const LaserScan& scan, const Pose2D& odom_start, const Pose2D& odom_end, bool* map_it);
   Pose2D refine_estimate(const Pose2D& filter_estimate, const Pose2D& odom_end);
-  Pose2D most_likely_pose(const Pose2D& start);
+  // The most likely pose near `start`; `prediction`: the last estimate moved by odometry.
+  Pose2D most_likely_pose(const Pose2D& start, const Pose2D& prediction);
+  // `climbed` without its motion along the directions the scan does not fix; `odometry_shift`: the motion
+  // from `start` to `prediction` along those directions.
+  Pose2D drop_degenerate(const Pose2D& start, const Pose2D& climbed, const Pose2D& prediction,
+                         Pose2D* odometry_shift);
   const LaserScan& gate_unmapped_beams(const LaserScan& scan, const Pose2D& odom_start, const Pose2D& odom_end);
   MappingStats map_scan(const LaserScan& scan, const Pose2D& start, const Pose2D& end, const Pose2D& odom_end);
   // Loop closure: the node bookkeeping for a mapped scan (rays in its end-pose frame).

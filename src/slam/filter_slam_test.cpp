@@ -103,3 +103,37 @@ TEST(FilterSlam, OdometryThatMisreadsEveryStepIsFollowedByTheScans) {
   EXPECT_LT(with_scans, 0.1);
   EXPECT_LT(with_scans, 0.5 * without) << "without the matched steps: " << without;
 }
+
+namespace {
+// Down a featureless corridor (walls 1.4 m apart, no end within the lidar's reach) at 0.4 m/s for 10 s on
+// exact odometry: the largest along-corridor error of the estimate.
+double corridor_along_error(double min_information_ratio, int64_t* degenerate) {
+  const std::vector<mcltest::Box> walls = {{-40.0, -0.8, 40.0, -0.7}, {-40.0, 0.7, 40.0, 0.8}};
+  const auto truth = [](double t) { return Pose2D{0.4 * t, 0.0, 0.0}; };
+  SlamParams p = slam_params();
+  p.initial_pose = truth(0.2);  // the first scan's end
+  p.slam_ml_min_information_ratio = min_information_ratio;
+  FilterSlam slam(p);
+  mcltest::Odometry odometry(11, 1.0, 1.0, 0.0);
+  std::mt19937 rng(3);
+  double worst = 0;
+  for (int k = 0; k < 50; ++k) {
+    const LaserScan scan = mcltest::simulate_scan(walls, truth, 0.2 * k, {}, rng);
+    const double t0 = 1e-6 * static_cast<double>(scan.start_utime()), t1 = 1e-6 * static_cast<double>(scan.end_utime());
+    const Pose2D est = slam.add_scan(scan, odometry.at(truth, t0), odometry.at(truth, t1)).pose;
+    worst = std::max(worst, std::fabs(est.x - truth(t1).x));
+  }
+  *degenerate = slam.stats().ml_degenerate;
+  return worst;
+}
+}  // namespace
+
+TEST(FilterSlam, AlongAFeaturelessCorridorTheEstimateFollowsOdometry) {
+  int64_t degenerate_on = 0, degenerate_off = 0;
+  const double on = corridor_along_error(0.1, &degenerate_on);
+  const double off = corridor_along_error(0.0, &degenerate_off);
+  EXPECT_GT(degenerate_on, 40) << "the corridor's axis is the unfixed direction at nearly every scan";
+  EXPECT_EQ(degenerate_off, 0);
+  EXPECT_LT(on, 0.03) << "without the remapping: " << off;
+  EXPECT_LT(on, 0.25 * off) << "without the remapping: " << off;
+}

@@ -93,11 +93,6 @@ int main(int argc, char** argv) {
       ->group(mcl);
   app.add_option("--initial-pose", initial, "x y theta: the start pose (default 0 0 0)")->expected(3)->group(mcl);
   ParamSchema schema = slam_param_schema(&params);  // the knobs: --config FILE (YAML), --set KEY=VALUE
-  std::string front_end = slam_front_end_name(params.front_end);
-  schema.add("slam.front_end", &front_end,
-             "full SLAM's front end: 'filter' (the particle filter) or 'scan_match' (scan matching against a "
-             "local map, with its pose graph, loop closure and the graph: keys)",
-             {"filter", "scan_match"});
   ConfigFlags config;
   config.add_to(app);
   app.add_flag("--no-progress", no_progress, "no progress bar");
@@ -112,7 +107,6 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   if (const auto status = config.exit_status(schema, "slam_main")) return *status;
   opt.progress = !no_progress;
-  params.front_end = front_end == "scan_match" ? SlamFrontEnd::kScanMatch : SlamFrontEnd::kFilter;
 
   if (mapping_only && !localization_map.empty()) {
     std::cerr << "slam_main: --mapping-only and --localization-only exclude each other\n";

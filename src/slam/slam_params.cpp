@@ -17,6 +17,14 @@ ParamSchema slam_param_schema(SlamParams* p) {
       .add("slam.map_min_trans_m", &p->slam_map_min_trans_m, "full SLAM maps a scan after this much motion, m",
            non_negative())
       .add("slam.map_min_rot_rad", &p->slam_map_min_rot_rad, "... or this much rotation, rad", non_negative())
+      .add_named("slam.front_end", &p->front_end,
+                 "full SLAM's front end: 'filter' (the particle filter) or 'scan_match' (scan matching against a "
+                 "local map, with its pose graph, loop closure and the graph: keys)",
+                 {{slam_front_end_name(SlamFrontEnd::kFilter), SlamFrontEnd::kFilter},
+                  {slam_front_end_name(SlamFrontEnd::kScanMatch), SlamFrontEnd::kScanMatch}})
+      .add("slam.ml_min_information_ratio", &p->slam_ml_min_information_ratio,
+           "full SLAM: directions the scan fixes less than this share of the best-fixed one follow odometry "
+           "(a featureless corridor; 0: never)", between(0.0, 1.0))
       .add("slam.scan_steps", &p->slam_scan_steps,
            "filter front end: the particles move by scan matching's motion against the recent scans (graph: "
            "keys) instead of odometry's")

@@ -120,6 +120,11 @@ struct SlamParams {
   int slam_ml_max_moves = 8;
   double slam_ml_max_shift_m = 0.1;
   double slam_ml_max_shift_rad = 0.1;
+  // Directions of position the scan does not fix (information below this share of the best-fixed
+  // direction's: along a featureless corridor) take odometry's motion instead of the climb's, and the
+  // cloud moves with them (0: never). Off by default: it holds the filter in long corridors but, on
+  // odometry as poor as the raw Intel log's, loses the track (the figures are in the closing notes).
+  double slam_ml_min_information_ratio = 0.0;
 
   // Full SLAM, filter front end: each scan is also matched against a rolling local map of the recent
   // scans (graph SLAM's front end, slam/graph_slam.hpp, with loop closing off; its `graph:` keys), and the

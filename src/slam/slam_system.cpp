@@ -381,6 +381,7 @@ void SlamSystem::copy_estimator_stats() {
   const EstimatorStats& e = estimator_->stats();
   stats_.ml_rejected = e.ml_rejected;
   stats_.beams_unmapped = e.beams_unmapped;
+  stats_.ml_degenerate = e.ml_degenerate;
   stats_.scan_steps = e.scan_steps;
   stats_.graph_nodes = e.graph_nodes;
   stats_.loop_attempts = e.loop_attempts;
