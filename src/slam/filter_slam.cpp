@@ -156,7 +156,11 @@ Pose2D FilterSlam::most_likely_pose(const Pose2D& start, const Pose2D& predictio
   }
   // Along the directions the scan does not fix, the climb is dropped and odometry's motion taken.
   Pose2D odometry_shift{};
-  if (params_.slam_ml_min_information_ratio > 0.0) p = drop_degenerate(start, p, prediction, &odometry_shift);
+  // (Only while the filter agrees with the prediction: a filter that moved off it, e.g. to another
+  // mode of its cloud, is not overruled by odometry.)
+  const bool near_prediction = distance(prediction, start) <= params_.slam_ml_max_shift_m;
+  if (params_.slam_ml_min_information_ratio > 0.0 && near_prediction)
+    p = drop_degenerate(start, p, prediction, &odometry_shift);
   // A climb that wandered off the cloud found another basin, not a refinement: keep the filter's.
   if (distance(p, start) > params_.slam_ml_max_shift_m ||
       std::fabs(angle_diff(p.theta, start.theta)) > params_.slam_ml_max_shift_rad) {
