@@ -145,7 +145,9 @@ nlohmann::json slam_summary(const SlamSystem& system) {
     if (p.mode == SlamMode::kFullSlam)
       j["slam"] = {{"map_min_trans_m", p.slam_map_min_trans_m}, {"map_min_rot_rad", p.slam_map_min_rot_rad},
                    {"front_end", slam_front_end_name(p.front_end)}, {"scan_steps", p.slam_scan_steps},
-                   {"scans_matched_for_steps", s.scan_steps}};
+                   {"scans_matched_for_steps", s.scan_steps},
+                   {"ml_min_information_ratio", p.slam_ml_min_information_ratio},
+                   {"ml_rejected", s.ml_rejected}, {"ml_degenerate_directions", s.ml_degenerate}};
     if (system.loop_closure_ran())
       j["loop_closure"] = {{"nodes", s.graph_nodes},
                            {"loop_attempts", s.loop_attempts}, {"loop_closures", s.loop_closures},
