@@ -72,9 +72,9 @@ slam:
     map_min_trans_m: 0.02  # full SLAM maps a scan after this much motion, m (number)
     map_min_rot_rad: 0.02  # ... or this much rotation, rad (number)
     front_end: "filter"  # full SLAM's front end: 'filter' (the particle filter) or 'scan_match' (scan matching against a local map, with its pose graph, loop closure and the graph: keys) (one of: filter, scan_match)
+    ml_estimate: true  # full SLAM: the estimate is the scan's most likely pose near the filter's (true/false)
     ml_min_information_ratio: 0  # full SLAM: directions the scan fixes less than this share of the best-fixed one follow odometry (a featureless corridor; 0: never) (number)
     scan_steps: false  # filter front end: the particles move by scan matching's motion against the recent scans (graph: keys) instead of odometry's (true/false)
-    ml_estimate: true  # full SLAM: the estimate is the scan's most likely pose near the filter's (true/false)
   loop:
     enabled: false  # pose graph with loop closures; the map is rebuilt at the optimised poses (true/false)
     live_correction: true  # optimisations move the filter and rebuild the map (else only trajectory_optimized.tum) (true/false)

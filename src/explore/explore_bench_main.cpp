@@ -35,10 +35,7 @@ int main(int argc, char** argv) {
   // The knobs of every part (sim.*, slam.*, planner.*, controller.*): --config FILE (YAML), --set KEY=VALUE.
   ParamSchema schema;
   schema.add_all("sim", sim_param_schema(&p.sim));
-  ParamSchema slam_schema = slam_param_schema(&p.slam);
-  slam_schema.add("slam.ml_estimate", &p.slam.slam_ml_estimate,
-                  "full SLAM: the estimate is the scan's most likely pose near the filter's");
-  schema.add_all("slam", slam_schema);
+  schema.add_all("slam", slam_param_schema(&p.slam));
   // A* and the frontier goals use one robot radius (planner.astar.robot_radius_m).
   schema.add_all("planner", motion_planner_param_schema(&p.explore.planner));
   schema.add("exploration.no_progress_timeout_s", &p.explore.exploration.no_progress_timeout_s,

@@ -22,6 +22,8 @@ ParamSchema slam_param_schema(SlamParams* p) {
                  "local map, with its pose graph, loop closure and the graph: keys)",
                  {{slam_front_end_name(SlamFrontEnd::kFilter), SlamFrontEnd::kFilter},
                   {slam_front_end_name(SlamFrontEnd::kScanMatch), SlamFrontEnd::kScanMatch}})
+      .add("slam.ml_estimate", &p->slam_ml_estimate,
+           "full SLAM: the estimate is the scan's most likely pose near the filter's")
       .add("slam.ml_min_information_ratio", &p->slam_ml_min_information_ratio,
            "full SLAM: directions the scan fixes less than this share of the best-fixed one follow odometry "
            "(a featureless corridor; 0: never)", between(0.0, 1.0))
