@@ -255,13 +255,15 @@ TEST(ReliabilityLivePlanner, APoseFromTheFarFutureIsNotPlannedFrom) {
   };
   // The map and the real pose (0.5, 0.5) until the planner is up (it plans nothing without a goal); a
   // loaded machine (the sanitizer build) may take seconds to start it, so this waits on its line, not a count.
+  // The line is printed once it listens; what was sent before it may be lost, so three more rounds follow it.
   const auto up = std::chrono::steady_clock::now() + std::chrono::seconds(30);
-  for (int i = 0; std::chrono::steady_clock::now() < up; ++i) {
+  int rounds_after_up = 0;
+  while (std::chrono::steady_clock::now() < up && rounds_after_up < 3) {
     lcm.publish("SLAM_MAP", &map);
     const pose_xyt_t p = pose_msg(stamp(), 0.5, 0.5);
     lcm.publish("SLAM_POSE", &p);
     lcm.handleTimeout(100);
-    if (read_file(log).find("Ctrl-C to stop") != std::string::npos && i >= 3) break;
+    if (read_file(log).find("Ctrl-C to stop") != std::string::npos) ++rounds_after_up;
   }
   ASSERT_NE(read_file(log).find("Ctrl-C to stop"), std::string::npos) << "the planner did not start\n" << read_file(log);
   // A pose stamped 2^62 us at (3, 1.5), then at once a goal: the path must start at the real pose.
