@@ -112,7 +112,7 @@ Pose2D FilterSlam::localize(const LaserScan& scan, const Pose2D& odom_start, con
 }
 
 Pose2D FilterSlam::refine_estimate(const Pose2D& filter_estimate, const Pose2D& odom_end) {
-  // The filter's estimate (the weighted mean near the best particle) is replaced by the most probable
+  // The filter's estimate (the weighted mean near the best particle) is replaced by the most likely
   // pose of this scan on the map; a scan the filter did not weight keeps the last one, moved by the
   // odometry since (a stationary robot: the same pose; a scan without returns: the
   // pose follows odometry instead of freezing).

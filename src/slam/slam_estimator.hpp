@@ -32,7 +32,7 @@ struct EstimatorStep {
 struct EstimatorStats {
   int64_t ml_rejected = 0;     // most-likely-pose climbs that went too far (the filter's kept)
   int64_t beams_unmapped = 0;  // beams scored as no-returns (end in unmapped space)
-  int64_t ml_degenerate = 0;   // directions of most-likely-pose climbs that followed odometry (unfixed)
+  int64_t ml_degenerate = 0;   // climb directions the scan did not fix (odometry taken unless rejected)
   int64_t scan_steps = 0;      // scans matched for the particles' motion (slam_scan_steps)
   int64_t graph_nodes = 0, loop_attempts = 0, loop_closures = 0, optimizations = 0;
   int64_t local_matches_rejected = 0;

@@ -76,7 +76,7 @@ struct SlamStats {
   int64_t particles_published = 0;
   int64_t ml_rejected = 0;          // full SLAM: most-likely-pose climbs that went too far (filter's kept)
   int64_t beams_unmapped = 0;       // full SLAM: beams scored as no-returns (end in unmapped space)
-  int64_t ml_degenerate = 0;        // full SLAM: climb directions the scan did not fix (odometry taken)
+  int64_t ml_degenerate = 0;        // full SLAM: climb directions the scan did not fix (odometry taken unless rejected)
   int64_t scan_steps = 0;           // full SLAM: scans matched for the particles' motion
   // Full SLAM loop closure.
   int64_t graph_nodes = 0, loop_attempts = 0, loop_closures = 0, optimizations = 0;
